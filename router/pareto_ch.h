@@ -6,9 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "router/dataset.h"
+#include "router/interrupt.h"
 #include "router/metric.h"
 #include "router/pareto.h"
 #include "router/progress.h"
@@ -109,6 +111,11 @@ class ParetoChQuery {
 
   uint64_t last_labels() const { return labels_settled_; }
 
+  // Polled during searches; once it reports a stop, searches end early with what they have and
+  // interrupted() returns its status until the next Run. nullptr (the default): never stops.
+  void set_interrupt(const Interrupt* interrupt) { interrupt_ = interrupt; }
+  const absl::Status& interrupted() const { return interrupted_; }
+
  private:
   struct Label {
     Cost cost;
@@ -136,6 +143,8 @@ class ParetoChQuery {
   SearchTree backward_tree_;
   std::vector<uint32_t> tree_index_of_rank_;  // rank -> node index in backward_tree_, or ~0
   uint64_t labels_settled_ = 0;
+  const Interrupt* interrupt_ = nullptr;
+  absl::Status interrupted_;
 
 };
 

@@ -172,7 +172,13 @@ void ParetoChQuery::Search(uint32_t rank, bool forward, uint64_t budget, double 
   const uint32_t core = ch_.core_first_rank();
   auto result_cost = [](const Result& r) { return r.cost; };
   auto pruned = [&](const Cost& c) { return meet != nullptr && FrontCovers(results_, c, epsilon, result_cost); };
+  uint32_t until_poll = kInterruptPollSteps;
   while (!heap.empty()) {
+    if (interrupt_ != nullptr && --until_poll == 0) {
+      until_poll = kInterruptPollSteps;
+      interrupted_ = interrupt_->Check();
+      if (!interrupted_.ok()) return;
+    }
     std::pop_heap(heap.begin(), heap.end(), std::greater<>());
     const auto [t, e, index] = heap.back();
     heap.pop_back();
@@ -244,12 +250,18 @@ SearchTree ParetoChQuery::BackwardTree(uint32_t target, uint64_t energy_budget_m
 
 std::vector<Cost> ParetoChQuery::Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, double epsilon) {
   labels_settled_ = 0;
+  interrupted_ = absl::OkStatus();
   backward_tree_ = BackwardTree(target, energy_budget_mwh);
+  if (!interrupted_.ok()) return {};
   for (size_t i = 0; i < backward_tree_.node_rank.size(); ++i) {
     tree_index_of_rank_[backward_tree_.node_rank[i]] = static_cast<uint32_t>(i);
   }
   Search(ch_.rank[source], true, energy_budget_mwh, epsilon, &backward_tree_);
   for (uint32_t r : backward_tree_.node_rank) tree_index_of_rank_[r] = ~uint32_t{0};
+  if (!interrupted_.ok()) {
+    results_.clear();
+    return {};
+  }
   std::vector<Cost> costs;
   for (const Result& r : results_) costs.push_back(r.cost);
   return costs;

@@ -24,6 +24,10 @@ ParetoRouter::ParetoRouter(const RoutingData& data) : data_(data) {
   }
 }
 
+void ParetoRouter::set_interrupt(const Interrupt* interrupt) {
+  for (ParetoChQuery& q : queries_) q.set_interrupt(interrupt);
+}
+
 void ParetoRouter::MapToBase(uint32_t level, std::vector<PathStep>* steps) const {
   for (PathStep& s : *steps) s.alternative = levels_[level].base_alternative(s.arc);
 }
@@ -31,8 +35,13 @@ void ParetoRouter::MapToBase(uint32_t level, std::vector<PathStep>* steps) const
 std::vector<ParetoRoute> ParetoRouter::Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                               double epsilon, bool with_paths) {
   std::vector<ParetoRoute> routes;
+  interrupted_ = absl::OkStatus();
   for (uint32_t level = 0; level < queries_.size(); ++level) {
     const std::vector<Cost> costs = queries_[level].Run(source, target, energy_budget_mwh, epsilon);
+    if (!queries_[level].interrupted().ok()) {
+      interrupted_ = queries_[level].interrupted();
+      return {};
+    }
     for (size_t i = 0; i < costs.size(); ++i) {
       ParetoRoute r{costs[i], level, {}};
       if (with_paths) {

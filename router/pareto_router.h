@@ -5,6 +5,8 @@
 #include <span>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "router/interrupt.h"
 #include "router/pareto_ch.h"
 #include "router/routing_data.h"
 #include "router/speed_levels.h"
@@ -33,12 +35,18 @@ class ParetoRouter {
 
   uint32_t level_count() const { return static_cast<uint32_t>(levels_.size()); }
 
+  // Polled inside Routes(); after a stop, Routes() returns nothing and interrupted() says why
+  // (until the next call). StationRoutes() is a few microseconds and is never interrupted.
+  void set_interrupt(const Interrupt* interrupt);
+  const absl::Status& interrupted() const { return interrupted_; }
+
  private:
   void MapToBase(uint32_t level, std::vector<PathStep>* steps) const;
 
   const RoutingData& data_;
   std::vector<LevelNetwork> levels_;
   std::vector<ParetoChQuery> queries_;
+  absl::Status interrupted_;
 };
 
 // Merges per-level Pareto sets into one (ties keep the lower level).

@@ -49,6 +49,8 @@ struct Planner::Context {
   ChargingModel model;
   uint32_t station_count;
   PlanStats stats;
+  uint32_t origin_node = 0;
+  absl::Status interrupted;
 
   struct Label {
     double g = kInf;  // time since departure to here, plus wait and the full-recharge placeholder
@@ -125,7 +127,7 @@ std::vector<ParetoRoute> Planner::EdgeRoutes(Context& ctx, uint32_t from, uint32
                                              bool with_paths) {
   ++ctx.stats.pareto_queries;
   const auto node_of = [&](uint32_t g) {
-    return g < ctx.station_count ? station_nodes_[g] : g == ctx.origin() ? ctx.request.origin : ctx.request.destination;
+    return g < ctx.station_count ? station_nodes_[g] : g == ctx.origin() ? ctx.origin_node : ctx.request.destination;
   };
   std::vector<ParetoRoute> routes;
   if (from < ctx.station_count && to < ctx.station_count && !data_.trees.empty() &&
@@ -133,6 +135,7 @@ std::vector<ParetoRoute> Planner::EdgeRoutes(Context& ctx, uint32_t from, uint32
     routes = router_.StationRoutes(from, to, with_paths);
   } else {
     routes = router_.Routes(node_of(from), node_of(to), budget_mwh, 0, with_paths);
+    if (!router_.interrupted().ok()) ctx.interrupted = router_.interrupted();
   }
   std::erase_if(routes, [&](const ParetoRoute& r) { return r.cost.energy_mwh > budget_mwh; });
   return routes;
@@ -145,14 +148,27 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
                                                    request.destination, " is not a node (the network has ",
                                                    node_count, ")"));
   }
+  const uint32_t station_count = data_.network.station_count();
+  if (request.origin_station.has_value() && *request.origin_station >= station_count) {
+    return absl::InvalidArgumentError(absl::StrCat("plan: origin station ", *request.origin_station,
+                                                   " does not exist (the data set has ", station_count, ")"));
+  }
+  if (!request.station_excluded.empty() && request.station_excluded.size() != station_count) {
+    return absl::InvalidArgumentError(absl::StrCat("plan: station_excluded has ", request.station_excluded.size(),
+                                                   " flags for ", station_count, " stations"));
+  }
   absl::StatusOr<ChargingModel> model = ChargingModel::Create(request.vehicle);
   if (!model.ok()) return model.status();
   const Vehicle& car = request.vehicle;
-  Context ctx{request, oracle, *model, data_.network.station_count(), {}, {}, {}};
+  Context ctx{request, oracle, *model, station_count, {}, 0, {}, {}, {}};
+  ctx.origin_node = request.origin_station.has_value() ? station_nodes_[*request.origin_station] : request.origin;
+  const auto excluded = [&](uint32_t w) { return !request.station_excluded.empty() && request.station_excluded[w]; };
+  router_.set_interrupt(request.interrupt);
   Plan plan;
   const double cap = car.battery_kwh;
+  const uint32_t origin_node = ctx.origin_node;
 
-  if (request.origin == request.destination) {
+  if (origin_node == request.destination) {
     plan.status = PlanStatus::kOk;
     plan.arrival_s = request.departure_s;
     return plan;
@@ -160,14 +176,14 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
 
   // Heuristic: single-criterion CH driving time to the destination, admissible for driving time.
   std::vector<uint32_t> sources = station_nodes_;
-  sources.push_back(request.origin);
+  sources.push_back(origin_node);
   const std::vector<uint64_t> to_dest = ch_time_.ManyToOne(sources, request.destination);
   ctx.heuristic_s.resize(ctx.station_count + 2, 0);
   for (uint32_t i = 0; i <= ctx.station_count; ++i) {
     ctx.heuristic_s[i] = to_dest[i] == kInfDistance ? kInf : Seconds(to_dest[i]);
   }
   if (ctx.heuristic_s[ctx.origin()] == kInf) {
-    plan.reason = absl::StrCat("no road path from node ", request.origin, " to node ", request.destination);
+    plan.reason = absl::StrCat("no road path from node ", origin_node, " to node ", request.destination);
     return plan;
   }
 
@@ -175,6 +191,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   {
     std::vector<ParetoRoute> direct =
         EdgeRoutes(ctx, ctx.origin(), ctx.destination(), BudgetMwh(car.UsableKwh(car.initial_soc)), false);
+    if (!ctx.interrupted.ok()) return ctx.interrupted;
     if (!direct.empty()) {
       ctx.labels.resize(ctx.station_count + 2);
       Context::Label& d = ctx.labels[ctx.destination()];
@@ -200,6 +217,22 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   using Entry = std::tuple<double, uint32_t, uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   open.push({ctx.heuristic_s[ctx.origin()], ctx.origin(), kNone});
+  if (request.origin_station.has_value() && !excluded(*request.origin_station) &&
+      ctx.heuristic_s[*request.origin_station] != kInf) {
+    // Standing at a station: stopping here is a start of its own, after the wait for now.
+    const uint32_t s0 = *request.origin_station;
+    const WaitQuery q{s0, request.departure_s};
+    double wait = 0;
+    oracle.ExpectedWait(std::span<const WaitQuery>(&q, 1), std::span<double>(&wait, 1));
+    ++ctx.stats.oracle_batches;
+    ++ctx.stats.oracle_queries;
+    Context::Label& ls = ctx.labels[s0];
+    ls.wait_s = std::max(0.0, wait);
+    ls.g = ls.wait_s;
+    ls.arrival_s = request.departure_s;
+    ls.soc_in = car.initial_soc;
+    open.push({ls.g + ctx.heuristic_s[s0], s0, kNone});
+  }
   uint32_t reached_stations = 0;
   double max_soc_anywhere = std::max(car.initial_soc, car.end_soc);
 
@@ -220,7 +253,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     e.max_soc = e.at_station ? std::max(lu.soc_in, car.end_soc) : lu.soc_in;
     e.budget = BudgetMwh(car.UsableKwh(e.max_soc));
     e.ready_s = lu.arrival_s + lu.wait_s;
-    e.from_node = e.at_station ? station_nodes_[u] : request.origin;
+    e.from_node = e.at_station ? station_nodes_[u] : origin_node;
     return e;
   };
 
@@ -320,6 +353,9 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   const std::vector<bool> no_targets(node_count, false);
   std::vector<bool> is_target(node_count, false);
   while (!open.empty()) {
+    if (request.interrupt != nullptr) {
+      if (absl::Status status = request.interrupt->Check(); !status.ok()) return status;
+    }
     const auto [key, u, lazy_parent] = open.top();
     open.pop();
     Context::Label& lu = ctx.labels[u];
@@ -329,6 +365,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       const Expansion e = expansion(lazy_parent);
       edges.clear();
       edges.emplace_back(u, EdgeRoutes(ctx, lazy_parent, u, e.budget, false));
+      if (!ctx.interrupted.ok()) return ctx.interrupted;
       ++ctx.stats.exact_evaluations;
       evaluate(e, edges, false);
       continue;
@@ -383,7 +420,12 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       ++ctx.stats.exact_evaluations;
     }
     for (uint32_t w = 0; w < ctx.station_count; ++w) {
-      if (w == u || ctx.labels[w].settled || least_energy[w] > e.budget || ctx.heuristic_s[w] == kInf) continue;
+      if (w == u || ctx.labels[w].settled || least_energy[w] > e.budget || ctx.heuristic_s[w] == kInf ||
+          excluded(w)) {
+        continue;
+      }
+      // Stopping at the station the trip starts from is its own start label, not an edge.
+      if (request.origin_station == w) continue;
       if (request.lazy) {
         if (least_time[w] == kInfDistance) continue;
         edges.emplace_back(w, std::vector<ParetoRoute>{{{least_time[w], least_energy[w]}, 0, {}}});
@@ -392,11 +434,12 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
         ++ctx.stats.exact_evaluations;
       }
     }
+    if (!ctx.interrupted.ok()) return ctx.interrupted;
     evaluate(e, edges, request.lazy);
   }
 
   plan.stats = ctx.stats;
-  const uint64_t least = ch_energy_.Distance(request.origin, request.destination);
+  const uint64_t least = ch_energy_.Distance(origin_node, request.destination);
   if (reached_stations == 0) {
     plan.reason = absl::StrFormat(
         "no charging station within range of the origin: %.1f kWh usable at departure, and the destination needs "
@@ -416,7 +459,7 @@ void Planner::Finish(Context& ctx, uint32_t dest_label, Plan* plan) {
   for (uint32_t v = dest_label; v != kNone; v = ctx.labels[v].parent) path.push_back(v);
   std::reverse(path.begin(), path.end());
   const auto node_of = [&](uint32_t g) {
-    return g < ctx.station_count ? station_nodes_[g] : g == ctx.origin() ? ctx.request.origin : ctx.request.destination;
+    return g < ctx.station_count ? station_nodes_[g] : g == ctx.origin() ? ctx.origin_node : ctx.request.destination;
   };
   const double cap = ctx.request.vehicle.battery_kwh;
   plan->status = PlanStatus::kOk;

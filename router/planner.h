@@ -2,6 +2,7 @@
 #define EVROUTE_ROUTER_PLANNER_H_
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "router/charging_model.h"
 #include "router/contraction_hierarchy.h"
+#include "router/interrupt.h"
 #include "router/pareto_router.h"
 #include "router/routing_data.h"
 #include "router/vehicle.h"
@@ -58,6 +60,15 @@ struct PlanRequest {
   // The paper's lazy evaluation: edges first get a cheap estimate (least time, least energy), the
   // exact Pareto evaluation runs only when the estimate reaches the top of the open list.
   bool lazy = true;
+  // The vehicle stands at this station (a re-plan on arrival, route update level 2): the plan may
+  // charge there first, after the oracle's wait for `departure_s`, or drive on without stopping.
+  // `origin` is then ignored and the station's node used.
+  std::optional<uint32_t> origin_station;
+  // Stations the plan must not use (e.g. below a minimum power); empty: all may be used, else one
+  // flag per station.
+  std::vector<bool> station_excluded;
+  // Polled during the search; when it reports a stop, PlanTrip returns its status.
+  const Interrupt* interrupt = nullptr;
 };
 
 // One drive between two consecutive points of the plan (origin, stops, destination).
@@ -113,8 +124,9 @@ class Planner {
  public:
   explicit Planner(const RoutingData& data);
 
-  // InvalidArgument for unknown nodes or an invalid vehicle; otherwise a plan, which may be
-  // kUnreachable with a reason. The search is bounded: each station is expanded at most once.
+  // InvalidArgument for unknown nodes or stations or an invalid vehicle; the interrupt's status
+  // when it stopped the search; otherwise a plan, which may be kUnreachable with a reason. The
+  // search is bounded: each station is expanded at most once.
   absl::StatusOr<Plan> PlanTrip(const PlanRequest& request, const WaitingOracle& oracle);
 
  private:

@@ -463,6 +463,15 @@ void Planner::Finish(Context& ctx, uint32_t dest_label, Plan* plan) {
   };
   const double cap = ctx.request.vehicle.battery_kwh;
   plan->status = PlanStatus::kOk;
+  if (path.front() < ctx.station_count) {
+    // The trip starts with a stop at the station the vehicle stands at: an empty first leg keeps
+    // stops[i] between legs[i] and legs[i + 1].
+    PlanLeg leg;
+    leg.from_node = leg.to_node = station_nodes_[path.front()];
+    leg.departure_s = leg.arrival_s = ctx.request.departure_s;
+    leg.soc_start = leg.soc_end = ctx.request.vehicle.initial_soc;
+    plan->legs.push_back(std::move(leg));
+  }
   for (size_t i = 1; i < path.size(); ++i) {
     const uint32_t from = path[i - 1], to = path[i];
     const Context::Label& lf = ctx.labels[from];

@@ -109,7 +109,9 @@ struct Plan {
   PlanStatus status = PlanStatus::kUnreachable;
   std::string reason;  // why unreachable; empty when ok
   std::vector<PlanLeg> legs;
-  std::vector<PlanStop> stops;  // stops[i] lies between legs[i] and legs[i + 1]
+  // stops[i] lies between legs[i] and legs[i + 1]. A plan that charges first at its origin
+  // station starts with an empty leg (from_node == to_node, zero cost).
+  std::vector<PlanStop> stops;
   double driving_s = 0;
   double waiting_s = 0;
   double charging_s = 0;

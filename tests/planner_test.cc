@@ -100,7 +100,8 @@ void CheckFeasible(const RoutingData& data, ParetoRouter& router, const PlanRequ
   const ChargingModel model = *ChargingModel::Create(req.vehicle);
   const double cap = req.vehicle.battery_kwh, reserve = req.vehicle.reserve_soc;
   const double eps = 1e-6;
-  CHECK(plan.legs.front().from_node == req.origin);
+  const uint32_t origin = req.origin_station ? data.network.station_node[*req.origin_station] : req.origin;
+  CHECK(plan.legs.front().from_node == origin);
   CHECK(plan.legs.back().to_node == req.destination);
   CHECK(plan.legs.front().departure_s == Approx(req.departure_s));
   CHECK(plan.legs.front().soc_start == Approx(req.vehicle.initial_soc));
@@ -109,7 +110,7 @@ void CheckFeasible(const RoutingData& data, ParetoRouter& router, const PlanRequ
     const PlanLeg& leg = plan.legs[i];
     INFO("leg " << i);
     // The leg is one of the Pareto routes between its ends, and its energy is that route's.
-    bool found = false;
+    bool found = leg.from_node == leg.to_node && leg.cost == Cost{};  // the empty leg before an origin stop
     for (const ParetoRoute& r : router.Routes(leg.from_node, leg.to_node)) found |= r.cost == leg.cost && r.level == leg.level;
     CHECK(found);
     CHECK(leg.soc_start <= 1 + eps);
@@ -543,6 +544,138 @@ TEST_CASE("Planner: plans on Heidelberg with a small battery are feasible for ea
   }
   CHECK(ok > 0);
   CHECK(with_stops > 0);
+}
+
+}  // namespace
+}  // namespace evr
+
+namespace evr {
+namespace {
+
+TEST_CASE("Planner: a trip that starts at a station may charge there first or drive on", "[planner]") {
+  // Stations at A (where the car stands) and at B; A -> C needs ~12 kWh, A -> B ~6 kWh.
+  const RoadNetwork network = Line({{"a", "", "", {49.001, 8.0}, 2, 50}, {"b", "", "", {49.001, 8.5}, 2, 50}});
+  auto f = Prepare(network, Caps(), "origin_station");
+  const RoadNetworkView& n = f->data.network;
+  const uint32_t a = NearestStation(n, {49.001, 8.0}), b = NearestStation(n, {49.001, 8.5});
+  Planner planner(f->data);
+  ParetoRouter router(f->data);
+  auto plan_from_a = [&](double soc, const WaitingOracle& oracle) {
+    PlanRequest req = Request(n, 14);
+    req.origin = 0;  // ignored: the station's node is used
+    req.origin_station = a;
+    req.vehicle.initial_soc = soc;
+    absl::StatusOr<Plan> plan = planner.PlanTrip(req, oracle);
+    REQUIRE(plan.ok());
+    CheckFeasible(f->data, router, req, oracle, *plan);
+    return *plan;
+  };
+  {
+    // Too little to reach B: it must charge where it stands, right away, after A's wait.
+    const TableOracle oracle({{a, 600.0}});
+    const Plan plan = plan_from_a(0.1, oracle);
+    REQUIRE(!plan.stops.empty());
+    CHECK(plan.stops[0].station == a);
+    CHECK(plan.stops[0].arrival_s == Approx(1000));
+    CHECK(plan.stops[0].wait_s == Approx(600));
+    CHECK(plan.legs[0].from_node == plan.legs[0].to_node);
+    CHECK(plan.legs[0].cost == Cost{});
+  }
+  {
+    // Enough to reach B, and A has an hour's queue: it drives on and charges at B.
+    const TableOracle oracle({{a, 3600.0}});
+    const Plan plan = plan_from_a(0.6, oracle);
+    REQUIRE(plan.stops.size() == 1);
+    CHECK(plan.stops[0].station == b);
+    CHECK(plan.legs[0].from_node == n.station_node[a]);
+    CHECK(plan.legs[0].from_node != plan.legs[0].to_node);
+  }
+  {
+    // Full: no stop at all.
+    const Plan plan = plan_from_a(1.0, ZeroOracle());
+    CHECK(plan.stops.empty());
+    CHECK(plan.legs.size() == 1);
+  }
+  PlanRequest bad = Request(n, 14);
+  bad.origin_station = n.station_count();
+  CHECK(planner.PlanTrip(bad, ZeroOracle()).status().code() == absl::StatusCode::kInvalidArgument);
+}
+
+TEST_CASE("Planner: excluded stations are never used", "[planner]") {
+  const RoadNetwork network =
+      Line({{"slow", "", "", {49.001, 8.5}, 2, 22}, {"fast", "", "", {48.999, 8.5}, 2, 150}});
+  auto f = Prepare(network, Caps(), "excluded");
+  const RoadNetworkView& n = f->data.network;
+  const uint32_t slow = NearestStation(n, {49.001, 8.5}), fast = NearestStation(n, {48.999, 8.5});
+  REQUIRE(slow != fast);
+  Planner planner(f->data);
+  ParetoRouter router(f->data);
+  PlanRequest req = Request(n, 9);
+  absl::StatusOr<Plan> plan = planner.PlanTrip(req, ZeroOracle());
+  REQUIRE(plan.ok());
+  REQUIRE(plan->stops.size() == 1);
+  CHECK(plan->stops[0].station == fast);  // 150 kW charges faster than 22 kW
+  req.station_excluded.assign(n.station_count(), false);
+  req.station_excluded[fast] = true;
+  plan = planner.PlanTrip(req, ZeroOracle());
+  REQUIRE(plan.ok());
+  CheckFeasible(f->data, router, req, ZeroOracle(), *plan);
+  REQUIRE(plan->stops.size() == 1);
+  CHECK(plan->stops[0].station == slow);
+  req.station_excluded[slow] = true;
+  plan = planner.PlanTrip(req, ZeroOracle());
+  REQUIRE(plan.ok());
+  CHECK(plan->status == PlanStatus::kUnreachable);
+  CHECK(!plan->reason.empty());
+  req.station_excluded.resize(1);
+  CHECK(planner.PlanTrip(req, ZeroOracle()).status().code() == absl::StatusCode::kInvalidArgument);
+}
+
+// Stops the search at the given poll.
+class CountingInterrupt final : public Interrupt {
+ public:
+  explicit CountingInterrupt(int allowed) : allowed_(allowed) {}
+  absl::Status Check() const override {
+    return polls_++ < allowed_ ? absl::OkStatus() : absl::DeadlineExceededError("test deadline");
+  }
+  int polls() const { return polls_; }
+
+ private:
+  int allowed_;
+  mutable int polls_ = 0;
+};
+
+TEST_CASE("Planner: an interrupt stops the search with its status", "[planner]") {
+  const RoadNetwork network = testing::RandomNetwork(5, 10, 8);
+  auto f = Prepare(network, Caps(), "interrupt");
+  Planner planner(f->data);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<uint32_t> node(0, f->data.network.node_count() - 1);
+  int stopped = 0, same = 0;
+  std::uniform_real_distribution<double> battery(0.4, 1.0);
+  for (int i = 0; i < 150; ++i) {
+    PlanRequest req;
+    req.origin = node(rng);
+    req.destination = node(rng);
+    req.vehicle = GenericVehicle(battery(rng));
+    const absl::StatusOr<Plan> free_run = planner.PlanTrip(req, ZeroOracle());
+    REQUIRE(free_run.ok());
+    if (free_run->status != PlanStatus::kOk || free_run->stops.empty()) continue;
+    const CountingInterrupt never(1 << 30);
+    req.interrupt = &never;
+    const absl::StatusOr<Plan> polled = planner.PlanTrip(req, ZeroOracle());
+    REQUIRE(polled.ok());
+    CHECK(never.polls() > 0);
+    CHECK(polled->total_s == free_run->total_s);
+    same += polled->total_s == free_run->total_s;
+    const CountingInterrupt at_once(0);
+    req.interrupt = &at_once;
+    const absl::StatusOr<Plan> cut = planner.PlanTrip(req, ZeroOracle());
+    CHECK(cut.status().code() == absl::StatusCode::kDeadlineExceeded);
+    stopped += cut.status().code() == absl::StatusCode::kDeadlineExceeded;
+  }
+  CHECK(stopped > 5);
+  CHECK(same == stopped);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "router/network_io.h"
 #include "router/speed_levels.h"
 #include "tests/map_fixtures.h"
+#include "tests/routing_fixture.h"
 
 namespace evr {
 namespace {
@@ -20,32 +21,12 @@ namespace {
 constexpr Strategy kStrategies[] = {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80,
                                     Strategy::kFullCharge, Strategy::kFastest,  Strategy::kEconomic};
 
-// A network written to a data set with all routing data, loaded back as the server would.
-struct Fixture {
-  std::unique_ptr<DataSet> dataset;
-  RoutingData data;
-};
+using Fixture = testing::PreparedRouting;
 
 std::unique_ptr<Fixture> Prepare(const RoadNetwork& network, const std::vector<float>& caps, const std::string& name,
                                  uint64_t tree_budget_mwh = 100'000'000) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("evr_planner_test_" + name + ".evr")).string();
-  {
-    DataSetWriter writer;
-    AddNetworkSections(network, &writer);
-    RoutingPrecomputeOptions options;
-    options.tree_budget_mwh = tree_budget_mwh;
-    options.table = false;  // the planner uses trees and the Pareto CH
-    PrecomputeRouting(View(network), caps, options, &writer, nullptr);
-    REQUIRE(writer.Write(path).ok());
-  }
-  absl::StatusOr<DataSet> ds = DataSet::Open(path);
-  REQUIRE(ds.ok());
-  auto f = std::make_unique<Fixture>();
-  f->dataset = std::make_unique<DataSet>(*std::move(ds));
-  absl::StatusOr<RoutingData> data = LoadRoutingData(*f->dataset);
-  REQUIRE(data.ok());
-  f->data = *std::move(data);
-  std::filesystem::remove(path);
+  std::unique_ptr<Fixture> f = testing::PrepareRouting(network, caps, "planner_" + name, tree_budget_mwh);
+  REQUIRE(f != nullptr);
   return f;
 }
 

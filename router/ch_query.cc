@@ -251,4 +251,44 @@ std::vector<uint64_t> ContractionHierarchyQuery::ManyToOne(std::span<const uint3
   return result;
 }
 
+std::vector<uint64_t> ContractionHierarchyQuery::OneToAll(uint32_t source) {
+  settled_ = 0;
+  Start(forward_, ch_.rank[source]);
+  FullUpward(forward_, true);
+  const uint32_t n = ch_.node_count();
+  std::vector<uint64_t> d(n, kInfDistance);
+  for (uint32_t r : forward_.touched) d[r] = forward_.dist[r];
+  // Every shortest path climbs to its highest node and then only descends: each rank takes the
+  // best of its upward distance and its higher in-neighbours, which are final by then.
+  for (uint32_t r = n; r-- > 0;) {
+    for (uint32_t i = ch_.first_down[r]; i < ch_.first_down[r + 1]; ++i) {
+      const uint64_t via = d[ch_.down_tail[i]];
+      if (via != kInfDistance) d[r] = std::min(d[r], via + ch_.down_weight[i]);
+    }
+  }
+  std::vector<uint64_t> by_node(n);
+  for (uint32_t r = 0; r < n; ++r) by_node[ch_.order[r]] = d[r];
+  meeting_ = kNoArc;
+  return by_node;
+}
+
+std::vector<uint64_t> ContractionHierarchyQuery::AllToOne(uint32_t target) {
+  settled_ = 0;
+  Start(backward_, ch_.rank[target]);
+  FullUpward(backward_, false);
+  const uint32_t n = ch_.node_count();
+  std::vector<uint64_t> d(n, kInfDistance);
+  for (uint32_t r : backward_.touched) d[r] = backward_.dist[r];
+  for (uint32_t r = n; r-- > 0;) {
+    for (uint32_t i = ch_.first_up[r]; i < ch_.first_up[r + 1]; ++i) {
+      const uint64_t via = d[ch_.up_head[i]];
+      if (via != kInfDistance) d[r] = std::min(d[r], via + ch_.up_weight[i]);
+    }
+  }
+  std::vector<uint64_t> by_node(n);
+  for (uint32_t r = 0; r < n; ++r) by_node[ch_.order[r]] = d[r];
+  meeting_ = kNoArc;
+  return by_node;
+}
+
 }  // namespace evr

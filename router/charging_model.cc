@@ -89,6 +89,13 @@ double ChargingModel::PowerAt(double soc, double station_kw) const {
   return u * i;
 }
 
+double ChargingModel::SocWherePowerFallsTo(double kw, double station_kw) const {
+  const double p_max = ChargeKw(station_kw);
+  if (!(p_max > 0) || !std::isfinite(p_max)) return kPhaseSwitchSoc;
+  const double soc = 1 - (1 - kPhaseSwitchSoc) * std::max(0.0, kw) / p_max;
+  return std::clamp(soc, kPhaseSwitchSoc, end_soc_);
+}
+
 namespace {
 
 struct Phases {

@@ -59,6 +59,9 @@ class ChargingModel {
   double SecondsToCharge(double soc_from, double soc_to, double station_kw) const;
   // SOC after charging `seconds` from soc_from (fast path); the inverse of SecondsToCharge.
   double SocAfter(double soc_from, double seconds, double station_kw) const;
+  // The lowest SOC >= kPhaseSwitchSoc at which the power at `station_kw` is at most `kw`, capped
+  // at end_soc: in the CV phase p = p_max (1 - soc) / 0.2 for both protocols, so it is exact.
+  double SocWherePowerFallsTo(double kw, double station_kw) const;
   // Seconds from soc_from to end_soc.
   double SecondsToFull(double soc_from, double station_kw) const {
     return SecondsToCharge(soc_from, end_soc_, station_kw);

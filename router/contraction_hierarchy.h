@@ -81,6 +81,13 @@ class ContractionHierarchyQuery {
   std::vector<uint64_t> OneToMany(uint32_t source, std::span<const uint32_t> targets);
   std::vector<uint64_t> ManyToOne(std::span<const uint32_t> sources, uint32_t target);
 
+  // Distances from one node to all (or from all to one), indexed by node, by PHAST (Delling et
+  // al.): the upward search from the one end, then a single sweep over all ranks from the top
+  // down. O(n + m) with sequential memory access: cheaper than OneToMany/ManyToOne once the other
+  // ends number more than about node_count / 64.
+  std::vector<uint64_t> OneToAll(uint32_t source);
+  std::vector<uint64_t> AllToOne(uint32_t target);
+
   // Settled nodes of the last query (both directions), for benchmarks.
   uint64_t last_settled() const { return settled_; }
 

@@ -70,9 +70,10 @@ struct Planner::Context {
   uint32_t destination() const { return station_count + 1; }
 };
 
-Planner::Planner(const RoutingData& data)
+Planner::Planner(const RoutingData& data, std::shared_ptr<const StationDistances> distances)
     : data_(data), router_(data), ch_time_(data.ch_time), ch_energy_(data.ch_energy),
-      station_nodes_(data.network.station_node.begin(), data.network.station_node.end()) {
+      station_nodes_(data.network.station_node.begin(), data.network.station_node.end()),
+      distances_(distances != nullptr ? std::move(distances) : StationDistances::Build(data)) {
   const RoadNetworkView& n = data_.network;
   dist_.assign(n.node_count(), kInfDistance);
   const uint32_t arcs = static_cast<uint32_t>(n.head.size());
@@ -177,10 +178,36 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   // Heuristic: single-criterion CH driving time to the destination, admissible for driving time.
   std::vector<uint32_t> sources = station_nodes_;
   sources.push_back(origin_node);
-  const std::vector<uint64_t> to_dest = ch_time_.ManyToOne(sources, request.destination);
+  // Many ends against one: a PHAST sweep when the ends are many for the network's size.
+  const bool sweep = static_cast<uint64_t>(node_count) < 64 * uint64_t{sources.size()};
+  const auto to_one = [&](ContractionHierarchyQuery& ch) {
+    if (!sweep) return ch.ManyToOne(sources, request.destination);
+    const std::vector<uint64_t> all = ch.AllToOne(request.destination);
+    std::vector<uint64_t> picked;
+    for (uint32_t v : sources) picked.push_back(all[v]);
+    return picked;
+  };
+  const std::vector<uint64_t> to_dest = to_one(ch_time_);
   ctx.heuristic_s.resize(ctx.station_count + 2, 0);
   for (uint32_t i = 0; i <= ctx.station_count; ++i) {
     ctx.heuristic_s[i] = to_dest[i] == kInfDistance ? kInf : Seconds(to_dest[i]);
+  }
+  // With the station matrix, the range and estimate searches of each step become lookups; only
+  // the origin's row and the destination's column are searched, once per plan.
+  std::vector<uint64_t> origin_time, origin_energy, energy_to_dest;
+  if (distances_ != nullptr) {
+    std::vector<uint32_t> targets = station_nodes_;
+    targets.push_back(request.destination);
+    const auto from_origin = [&](ContractionHierarchyQuery& ch) {
+      if (!sweep) return ch.OneToMany(origin_node, targets);
+      const std::vector<uint64_t> all = ch.OneToAll(origin_node);
+      std::vector<uint64_t> picked;
+      for (uint32_t v : targets) picked.push_back(all[v]);
+      return picked;
+    };
+    origin_time = from_origin(ch_time_);
+    origin_energy = from_origin(ch_energy_);
+    energy_to_dest = to_one(ch_energy_);
   }
   if (ctx.heuristic_s[ctx.origin()] == kInf) {
     plan.reason = absl::StrCat("no road path from node ", origin_node, " to node ", request.destination);
@@ -294,16 +321,10 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
             case Strategy::kEconomic:
               // Keep charging while the next station would charge slower than this one does now.
               if (next_is_station && model->PowerAt(target, e.station_kw) > next_kw) {
-                double lo = std::max(target, ChargingModel::kPhaseSwitchSoc), hi = car.end_soc;
-                if (model->PowerAt(lo, e.station_kw) <= next_kw) {
-                  target = lo;
-                } else {
-                  for (int i = 0; i < 50; ++i) {
-                    const double mid = 0.5 * (lo + hi);
-                    (model->PowerAt(mid, e.station_kw) > next_kw ? lo : hi) = mid;
-                  }
-                  target = hi;
-                }
+                const double lo = std::max(target, ChargingModel::kPhaseSwitchSoc);
+                target = model->PowerAt(lo, e.station_kw) <= next_kw
+                             ? lo
+                             : std::max(lo, model->SocWherePowerFallsTo(next_kw, e.station_kw));
               }
               break;
           }
@@ -381,33 +402,51 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     if (u < ctx.station_count) ++reached_stations;
     const Expansion e = expansion(u);
 
-    // Targets in range: the destination and every unsettled station whose least energy fits.
-    // One energy search bounded by the budget finds them; in lazy mode one time search, stopped
-    // once all of them are settled, gives the time half of the estimates.
-    Search(e.from_node, true, e.budget, no_targets, 1);
     std::vector<uint64_t> least_energy(ctx.station_count, kInfDistance);
-    uint32_t in_range = 0;
-    for (uint32_t w = 0; w < ctx.station_count; ++w) {
-      least_energy[w] = dist_[station_nodes_[w]];
-      if (least_energy[w] != kInfDistance && !is_target[station_nodes_[w]]) {
-        is_target[station_nodes_[w]] = true;
+    std::vector<uint64_t> least_time(ctx.station_count, kInfDistance);
+    uint64_t dest_energy = kInfDistance, dest_time = kInfDistance;
+    if (distances_ != nullptr) {
+      const auto widen = [](uint32_t d) { return d == StationDistances::kUnreachable ? kInfDistance : uint64_t{d}; };
+      if (e.at_station) {
+        for (uint32_t w = 0; w < ctx.station_count; ++w) {
+          least_energy[w] = widen(distances_->energy_mwh(u, w));
+          least_time[w] = widen(distances_->time_ms(u, w));
+        }
+        dest_energy = energy_to_dest[u];
+        dest_time = to_dest[u];
+      } else {
+        std::copy_n(origin_energy.begin(), ctx.station_count, least_energy.begin());
+        std::copy_n(origin_time.begin(), ctx.station_count, least_time.begin());
+        dest_energy = origin_energy[ctx.station_count];
+        dest_time = origin_time[ctx.station_count];
+      }
+      if (dest_energy > e.budget) dest_energy = kInfDistance;
+    } else {
+      // Targets in range: the destination and every unsettled station whose least energy fits.
+      // One energy search bounded by the budget finds them; in lazy mode one time search, stopped
+      // once all of them are settled, gives the time half of the estimates.
+      Search(e.from_node, true, e.budget, no_targets, 1);
+      uint32_t in_range = 0;
+      for (uint32_t w = 0; w < ctx.station_count; ++w) {
+        least_energy[w] = dist_[station_nodes_[w]];
+        if (least_energy[w] != kInfDistance && !is_target[station_nodes_[w]]) {
+          is_target[station_nodes_[w]] = true;
+          ++in_range;
+        }
+      }
+      dest_energy = dist_[request.destination];
+      if (dest_energy != kInfDistance && !is_target[request.destination]) {
+        is_target[request.destination] = true;
         ++in_range;
       }
+      if (request.lazy) {
+        Search(e.from_node, false, kInfDistance, is_target, in_range);
+        for (uint32_t w = 0; w < ctx.station_count; ++w) least_time[w] = dist_[station_nodes_[w]];
+        dest_time = dist_[request.destination];
+      }
+      for (uint32_t w = 0; w < ctx.station_count; ++w) is_target[station_nodes_[w]] = false;
+      is_target[request.destination] = false;
     }
-    const uint64_t dest_energy = dist_[request.destination];
-    if (dest_energy != kInfDistance && !is_target[request.destination]) {
-      is_target[request.destination] = true;
-      ++in_range;
-    }
-    std::vector<uint64_t> least_time(ctx.station_count, kInfDistance);
-    uint64_t dest_time = kInfDistance;
-    if (request.lazy) {
-      Search(e.from_node, false, kInfDistance, is_target, in_range);
-      for (uint32_t w = 0; w < ctx.station_count; ++w) least_time[w] = dist_[station_nodes_[w]];
-      dest_time = dist_[request.destination];
-    }
-    for (uint32_t w = 0; w < ctx.station_count; ++w) is_target[station_nodes_[w]] = false;
-    is_target[request.destination] = false;
     edges.clear();
     if (request.lazy) {
       // Cheap estimates: the least time and the least energy of the edge as if one route had both

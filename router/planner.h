@@ -2,6 +2,7 @@
 #define EVROUTE_ROUTER_PLANNER_H_
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -13,6 +14,7 @@
 #include "router/interrupt.h"
 #include "router/pareto_router.h"
 #include "router/routing_data.h"
+#include "router/station_distances.h"
 #include "router/vehicle.h"
 
 namespace evr {
@@ -124,7 +126,9 @@ struct Plan {
 // per thread: it owns query objects over the shared, immutable RoutingData.
 class Planner {
  public:
-  explicit Planner(const RoutingData& data);
+  // `distances`: the station matrix shared by all planners of a server; nullptr builds one of its
+  // own (or searches, for data sets with more than StationDistances::kMaxStations stations).
+  explicit Planner(const RoutingData& data, std::shared_ptr<const StationDistances> distances = nullptr);
 
   // InvalidArgument for unknown nodes or stations or an invalid vehicle; the interrupt's status
   // when it stopped the search; otherwise a plan, which may be kUnreachable with a reason. The
@@ -151,6 +155,7 @@ class Planner {
   ContractionHierarchyQuery ch_time_;
   ContractionHierarchyQuery ch_energy_;
   std::vector<uint32_t> station_nodes_;
+  std::shared_ptr<const StationDistances> distances_;
 };
 
 }  // namespace evr

@@ -286,3 +286,37 @@ TEST_CASE("Charging: Create refuses an invalid vehicle", "[charging]") {
 
 }  // namespace
 }  // namespace evr
+
+namespace evr {
+namespace {
+
+TEST_CASE("Charging: the SOC where the power falls to a level agrees with a search over PowerAt", "[charging]") {
+  for (ChargingProtocol protocol : {ChargingProtocol::kCpCv, ChargingProtocol::kCcCv}) {
+    for (double car_kw : {Vehicle::kUncappedKw, 50.0}) {
+      Vehicle v = GenericVehicle(30);
+      v.protocol = protocol;
+      v.max_charge_kw = car_kw;
+      const ChargingModel model = *ChargingModel::Create(v);
+      for (double station_kw : {22.0, 50.0, 150.0, 350.0}) {
+        for (double kw : {0.0, 5.0, 11.0, 22.0, 49.0, 100.0, 400.0}) {
+          INFO("protocol " << static_cast<int>(protocol) << " car " << car_kw << " station " << station_kw << " kw "
+                           << kw);
+          // The lowest SOC >= 0.8 with PowerAt <= kw, by bisection (PowerAt falls in the CV phase).
+          double lo = ChargingModel::kPhaseSwitchSoc, hi = v.end_soc;
+          if (model.PowerAt(lo, station_kw) <= kw) {
+            hi = lo;
+          } else {
+            for (int i = 0; i < 60; ++i) {
+              const double mid = 0.5 * (lo + hi);
+              (model.PowerAt(mid, station_kw) > kw ? lo : hi) = mid;
+            }
+          }
+          CHECK(model.SocWherePowerFallsTo(kw, station_kw) == Approx(hi).margin(1e-9));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace evr

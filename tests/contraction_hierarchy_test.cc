@@ -52,6 +52,16 @@ void CheckAgainstDijkstra(const RoadNetworkView& n, Metric metric, int pairs, ui
   for (size_t i = 0; i < targets.size(); ++i) {
     REQUIRE(back[i] == DijkstraDistances(n, weights, targets[i])[s]);
   }
+  // The PHAST sweeps give every node's distance from / to one node.
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t one = node(rng);
+    REQUIRE(query.OneToAll(one) == DijkstraDistances(n, weights, one));
+    const std::vector<uint64_t> to = query.AllToOne(one);
+    for (int i = 0; i < 30; ++i) {
+      const uint32_t v = node(rng);
+      REQUIRE(to[v] == DijkstraDistances(n, weights, v)[one]);
+    }
+  }
 }
 
 TEST_CASE("CH: distances and paths equal Dijkstra on random networks", "[ch]") {

@@ -1,0 +1,399 @@
+// evr-query: one router call from the shell (plan, pareto, info), printed as a table, as the
+// response's protobuf JSON (--json), and optionally written as GeoJSON (--geojson FILE).
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/grpcpp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "proto/router.grpc.pb.h"
+
+namespace evr {
+namespace {
+
+namespace pb = ::evr::router::v1;
+
+constexpr char kUsage[] = R"(usage:
+  evr-query [--router ADDR] [--deadline-ms MS] plan --from WAYPOINT --to WAYPOINT
+      [--depart EPOCH|now] [--battery KWH] [--preset NAME] [--soc X] [--reserve X]
+      [--strategy adaptive|min-charge|charge-80|full-charge|fastest|economic] [--min-kw KW]
+      [--exclude stations/N ...] [--csdb ADDR | --no-csdb] [--waits-fallback] [--scenario S]
+      [--statistics] [--json] [--geojson FILE]
+  evr-query [--router ADDR] pareto --from WAYPOINT --to WAYPOINT [--budget KWH] [--epsilon E]
+      [--json] [--geojson FILE]
+  evr-query [--router ADDR] info [--stations] [--json]
+
+WAYPOINT is LAT,LNG (snapped to the nearest road within 5 km), stations/N or nodes/N.
+--router defaults to 127.0.0.1:50051, --deadline-ms to 60000. Waits come from the router's
+--csdb unless --csdb names another or --no-csdb turns them off; without --csdb, a CSDB that
+cannot be reached gives zero waits (flagged), with --csdb it is an error unless --waits-fallback.
+Exit codes: 0 ok, 1 the call failed (the gRPC status is printed), 2 bad command line.
+)";
+
+struct Args {
+  std::string router = "127.0.0.1:50051";
+  int64_t deadline_ms = 60'000;
+  std::string command;
+  std::map<std::string, std::string> values;
+  std::vector<std::string> excluded;
+  bool json = false, statistics = false, no_csdb = false, stations = false, waits_fallback = false;
+};
+
+absl::Status Usage(const std::string& message) { return absl::InvalidArgumentError(message); }
+
+absl::StatusOr<Args> ParseArgs(int argc, char** argv) {
+  Args a;
+  static const char* const kValued[] = {"--from",   "--to",      "--depart", "--battery", "--preset",
+                                        "--soc",    "--reserve", "--strategy", "--min-kw", "--csdb",
+                                        "--scenario", "--geojson", "--budget",  "--epsilon"};
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&]() -> absl::StatusOr<std::string> {
+      if (i + 1 >= argc) return Usage(absl::StrCat(arg, " needs a value"));
+      return std::string(argv[++i]);
+    };
+    if (arg == "--help" || arg == "-h") return absl::CancelledError("");
+    if (arg == "--router" || arg == "--deadline-ms") {
+      absl::StatusOr<std::string> v = value();
+      if (!v.ok()) return v.status();
+      if (arg == "--router") {
+        a.router = *v;
+      } else if (!absl::SimpleAtoi(*v, &a.deadline_ms) || a.deadline_ms <= 0) {
+        return Usage("--deadline-ms must be a positive number of milliseconds");
+      }
+    } else if (arg == "--json") {
+      a.json = true;
+    } else if (arg == "--statistics") {
+      a.statistics = true;
+    } else if (arg == "--no-csdb") {
+      a.no_csdb = true;
+    } else if (arg == "--waits-fallback") {
+      a.waits_fallback = true;
+    } else if (arg == "--stations") {
+      a.stations = true;
+    } else if (arg == "--exclude") {
+      absl::StatusOr<std::string> v = value();
+      if (!v.ok()) return v.status();
+      a.excluded.push_back(*v);
+    } else if (std::find(std::begin(kValued), std::end(kValued), arg) != std::end(kValued)) {
+      absl::StatusOr<std::string> v = value();
+      if (!v.ok()) return v.status();
+      a.values[arg] = *v;
+    } else if (!absl::StartsWith(arg, "-") && a.command.empty()) {
+      a.command = arg;
+    } else {
+      return Usage(absl::StrCat("unknown argument '", arg, "'"));
+    }
+  }
+  if (a.command != "plan" && a.command != "pareto" && a.command != "info") {
+    return Usage(a.command.empty() ? "a command is required: plan, pareto or info"
+                                   : absl::StrCat("unknown command '", a.command, "'"));
+  }
+  if (a.command != "info" && (!a.values.count("--from") || !a.values.count("--to"))) {
+    return Usage(absl::StrCat(a.command, " needs --from and --to"));
+  }
+  if (!a.values.count("--csdb") && a.no_csdb && a.values.count("--scenario")) {
+    return Usage("--scenario needs the CSDB (drop --no-csdb)");
+  }
+  if (a.values.count("--csdb") && a.no_csdb) return Usage("--csdb and --no-csdb exclude each other");
+  return a;
+}
+
+absl::StatusOr<double> Number(const Args& a, const std::string& flag) {
+  double v = 0;
+  if (!absl::SimpleAtod(a.values.at(flag), &v) || !std::isfinite(v)) {
+    return Usage(absl::StrCat(flag, " must be a number, got '", a.values.at(flag), "'"));
+  }
+  return v;
+}
+
+absl::Status ParseWaypoint(const std::string& text, const char* flag, pb::Waypoint* out) {
+  absl::string_view rest = text;
+  uint32_t id = 0;
+  if (absl::StartsWith(text, "stations/")) {
+    out->set_station(text);  // the server checks the number
+    return absl::OkStatus();
+  }
+  if (absl::ConsumePrefix(&rest, "nodes/")) {
+    if (!absl::SimpleAtoi(rest, &id)) return Usage(absl::StrCat(flag, ": bad node '", text, "'"));
+    out->set_node(id);
+    return absl::OkStatus();
+  }
+  std::vector<std::string> parts = absl::StrSplit(text, ',');
+  double lat = 0, lng = 0;
+  if (parts.size() != 2 || !absl::SimpleAtod(parts[0], &lat) || !absl::SimpleAtod(parts[1], &lng)) {
+    return Usage(absl::StrCat(flag, " must be LAT,LNG, stations/N or nodes/N, got '", text, "'"));
+  }
+  out->mutable_location()->set_lat(lat);
+  out->mutable_location()->set_lng(lng);
+  return absl::OkStatus();
+}
+
+std::string Clock(double epoch_s) {
+  const std::time_t t = static_cast<std::time_t>(std::floor(epoch_s));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%m-%d %H:%M", &tm);
+  return buf;
+}
+
+std::string Duration(double s) {
+  const int64_t m = std::llround(s / 60);
+  return absl::StrFormat("%dh%02dm", m / 60, m % 60);
+}
+
+std::string Snapped(const pb::SnappedWaypoint& w) {
+  return absl::StrFormat("node %u (%.5f, %.5f)%s", w.node(), w.location().lat(), w.location().lng(),
+                         w.distance_m() > 0 ? absl::StrFormat(", %.0f m from the point given", w.distance_m()) : "");
+}
+
+std::string Json(const google::protobuf::Message& m) {
+  std::string out;
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(m, &out, options);
+  return out;
+}
+
+// A FeatureCollection of the routes' features (as the server made them) and stops as Points.
+bool WriteGeoJson(const std::string& path, const std::vector<const pb::Route*>& routes,
+                  const std::vector<const pb::Stop*>& stops) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out << R"({"type":"FeatureCollection","features":[)";
+  bool first = true;
+  for (const pb::Route* r : routes) {
+    if (r->geojson().empty()) continue;
+    out << (first ? "" : ",") << "\n" << r->geojson();
+    first = false;
+  }
+  for (const pb::Stop* s : stops) {
+    out << (first ? "" : ",") << "\n"
+        << absl::StrFormat(
+               R"({"type":"Feature","geometry":{"type":"Point","coordinates":[%.7f,%.7f]},)"
+               R"("properties":{"station":"%s","max_power_kw":%.1f,"expected_wait_s":%.1f,"charge_s":%.1f,)"
+               R"("soc_in":%.4f,"soc_out":%.4f}})",
+               s->location().lng(), s->location().lat(), s->station(), s->max_power_kw(), s->expected_wait_s(),
+               s->charge_s(), s->soc_in(), s->soc_out());
+    first = false;
+  }
+  out << "\n]}\n";
+  return static_cast<bool>(out);
+}
+
+int Failed(const grpc::Status& s) {
+  static const char* const kNames[] = {"OK",          "CANCELLED",        "UNKNOWN",           "INVALID_ARGUMENT",
+                                       "DEADLINE_EXCEEDED", "NOT_FOUND",   "ALREADY_EXISTS",    "PERMISSION_DENIED",
+                                       "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION", "ABORTED", "OUT_OF_RANGE",
+                                       "UNIMPLEMENTED", "INTERNAL",        "UNAVAILABLE",       "DATA_LOSS",
+                                       "UNAUTHENTICATED"};
+  const int code = static_cast<int>(s.error_code());
+  std::fprintf(stderr, "evr-query: %s: %s\n", code >= 0 && code <= 16 ? kNames[code] : "UNKNOWN",
+               s.error_message().c_str());
+  return 1;
+}
+
+absl::StatusOr<pb::Strategy> ParseStrategy(const std::string& name) {
+  static const std::map<std::string, pb::Strategy> kStrategies = {
+      {"adaptive", pb::STRATEGY_ADAPTIVE},   {"min-charge", pb::STRATEGY_MIN_CHARGE},
+      {"charge-80", pb::STRATEGY_CHARGE_80}, {"full-charge", pb::STRATEGY_FULL_CHARGE},
+      {"fastest", pb::STRATEGY_FASTEST},     {"economic", pb::STRATEGY_ECONOMIC}};
+  auto it = kStrategies.find(name);
+  if (it == kStrategies.end()) return Usage(absl::StrCat("unknown --strategy '", name, "'"));
+  return it->second;
+}
+
+absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
+  pb::PlanChargingRouteRequest req;
+  if (absl::Status s = ParseWaypoint(a.values.at("--from"), "--from", req.mutable_origin()); !s.ok()) return s;
+  if (absl::Status s = ParseWaypoint(a.values.at("--to"), "--to", req.mutable_destination()); !s.ok()) return s;
+  if (a.values.count("--depart") && a.values.at("--depart") != "now") {
+    absl::StatusOr<double> t = Number(a, "--depart");
+    if (!t.ok()) return t.status();
+    req.set_departure_time(*t);
+  }
+  pb::Vehicle* v = req.mutable_vehicle();
+  if (a.values.count("--preset")) v->set_preset(a.values.at("--preset"));
+  const std::pair<const char*, void (pb::Vehicle::*)(double)> numeric[] = {
+      {"--battery", &pb::Vehicle::set_battery_kwh},
+      {"--soc", &pb::Vehicle::set_initial_soc},
+      {"--reserve", &pb::Vehicle::set_reserve_soc}};
+  for (const auto& [flag, setter] : numeric) {
+    if (!a.values.count(flag)) continue;
+    absl::StatusOr<double> x = Number(a, flag);
+    if (!x.ok()) return x.status();
+    (v->*setter)(*x);
+  }
+  if (!a.values.count("--preset") && !a.values.count("--battery")) return Usage("plan needs --battery or --preset");
+  if (a.values.count("--strategy")) {
+    absl::StatusOr<pb::Strategy> s = ParseStrategy(a.values.at("--strategy"));
+    if (!s.ok()) return s.status();
+    req.set_strategy(*s);
+  }
+  if (a.values.count("--min-kw")) {
+    absl::StatusOr<double> kw = Number(a, "--min-kw");
+    if (!kw.ok()) return kw.status();
+    req.mutable_station_filter()->set_min_power_kw(*kw);
+  }
+  for (const std::string& s : a.excluded) req.mutable_station_filter()->add_exclude_stations(s);
+  pb::CsdbOptions* csdb = req.mutable_csdb();
+  csdb->set_enabled(!a.no_csdb);
+  if (a.values.count("--csdb")) csdb->set_address(a.values.at("--csdb"));
+  csdb->set_fallback_to_zero_waits(a.waits_fallback || !a.values.count("--csdb"));
+  if (a.values.count("--scenario")) csdb->set_scenario(a.values.at("--scenario"));
+  csdb->set_use_statistics(a.statistics);
+  if (a.values.count("--geojson")) req.mutable_geometry()->set_geojson(true);
+  return req;
+}
+
+void PrintPlan(const pb::PlanChargingRouteResponse& r) {
+  std::printf("from: %s\nto:   %s\nstrategy: %s%s\n\n", Snapped(r.origin()).c_str(), Snapped(r.destination()).c_str(),
+              r.strategy().c_str(), r.waits_fallback() ? " (CSDB unreachable: waits are zero)" : "");
+  std::printf("%-4s %-11s %-11s %9s %8s %8s %6s %6s\n", "leg", "depart", "arrive", "km", "time", "kWh", "SOC", "SOC");
+  for (int i = 0; i < r.legs_size(); ++i) {
+    const pb::Leg& l = r.legs(i);
+    std::printf("%-4d %-11s %-11s %9.1f %8s %8.2f %6.2f %6.2f\n", i + 1, Clock(l.departure_time()).c_str(),
+                Clock(l.arrival_time()).c_str(), l.route().length_m() / 1000, Duration(l.route().duration_s()).c_str(),
+                l.route().energy_kwh(), l.soc_start(), l.soc_end());
+    if (i < r.stops_size()) {
+      const pb::Stop& s = r.stops(i);
+      std::printf("  stop %-14s %5.0f kW x%-2u arrive %s  wait %s  charge %s  SOC %.2f -> %.2f (+%.1f kWh)\n",
+                  s.station().c_str(), s.max_power_kw(), s.charge_points(), Clock(s.arrival_time()).c_str(),
+                  Duration(s.expected_wait_s()).c_str(), Duration(s.charge_s()).c_str(), s.soc_in(), s.soc_out(),
+                  s.energy_kwh());
+    }
+  }
+  const pb::PlanTotals& t = r.totals();
+  std::printf("\ntotal %s (driving %s, waiting %s, charging %s), %.1f km, %.1f kWh, %d stops, arrival %s UTC\n",
+              Duration(t.total_s()).c_str(), Duration(t.driving_s()).c_str(), Duration(t.waiting_s()).c_str(),
+              Duration(t.charging_s()).c_str(), t.length_m() / 1000, t.energy_kwh(), r.stops_size(),
+              Clock(t.arrival_time()).c_str());
+  std::printf("search %.1f ms, %llu expanded, %llu waits asked in %llu CSDB calls\n", r.stats().search_ms(),
+              static_cast<unsigned long long>(r.stats().expanded()),
+              static_cast<unsigned long long>(r.stats().oracle_queries()),
+              static_cast<unsigned long long>(r.stats().csdb_calls()));
+}
+
+void PrintPareto(const pb::ComputeParetoRoutesResponse& r) {
+  std::printf("from: %s\nto:   %s\n%d Pareto-optimal routes\n\n", Snapped(r.origin()).c_str(),
+              Snapped(r.destination()).c_str(), r.routes_size());
+  std::printf("%-4s %9s %9s %9s %7s\n", "#", "km", "time", "kWh", "cap");
+  for (int i = 0; i < r.routes_size(); ++i) {
+    const pb::Route& x = r.routes(i);
+    std::printf("%-4d %9.1f %9s %9.2f %7s\n", i + 1, x.length_m() / 1000, Duration(x.duration_s()).c_str(),
+                x.energy_kwh(), x.max_speed_kmh() > 0 ? absl::StrFormat("%.0f", x.max_speed_kmh()).c_str() : "-");
+  }
+  std::printf("search %.1f ms\n", r.stats().search_ms());
+}
+
+void PrintInfo(const pb::DatasetInfo& d) {
+  std::printf("path: %s\nformat version: %u\nfingerprint: %s\nnodes: %llu\narcs: %llu\nstations: %u\n",
+              d.path().c_str(), d.format_version(), d.fingerprint().c_str(),
+              static_cast<unsigned long long>(d.nodes()), static_cast<unsigned long long>(d.arcs()), d.stations());
+  std::printf("road km: %.1f\nbounding box: %.5f,%.5f .. %.5f,%.5f\n", d.total_length_km(), d.bbox_min().lat(),
+              d.bbox_min().lng(), d.bbox_max().lat(), d.bbox_max().lng());
+  std::string caps;
+  for (double c : d.speed_level_caps_kmh()) absl::StrAppend(&caps, caps.empty() ? "" : ", ", c == 0 ? "free" : absl::StrCat(c));
+  std::string presets;
+  for (const std::string& p : d.vehicle_presets()) absl::StrAppend(&presets, presets.empty() ? "" : ", ", p);
+  std::printf("speed levels: %s\nstation trees: %s\nstation table: %s\nvehicle presets: %s\n", caps.c_str(),
+              d.has_station_trees() ? "yes" : "no", d.has_station_table() ? "yes" : "no", presets.c_str());
+  for (const pb::StationInfo& s : d.station_list()) {
+    std::printf("%-14s %9.5f %9.5f node %-7u %2u points %6.1f kW\n", s.name().c_str(), s.location().lat(),
+                s.location().lng(), s.node(), s.charge_points(), s.max_power_kw());
+  }
+}
+
+int Run(int argc, char** argv) {
+  absl::StatusOr<Args> args = ParseArgs(argc, argv);
+  if (!args.ok()) {
+    if (!args.status().message().empty()) std::fprintf(stderr, "evr-query: %s\n", std::string(args.status().message()).c_str());
+    std::fputs(kUsage, stderr);
+    return args.status().code() == absl::StatusCode::kCancelled ? 0 : 2;
+  }
+  auto stub = pb::Router::NewStub(grpc::CreateChannel(args->router, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(args->deadline_ms));
+  const std::string geojson = args->values.count("--geojson") ? args->values.at("--geojson") : "";
+
+  if (args->command == "info") {
+    pb::GetDatasetInfoRequest req;
+    req.set_include_stations(args->stations);
+    pb::DatasetInfo resp;
+    if (grpc::Status s = stub->GetDatasetInfo(&ctx, req, &resp); !s.ok()) return Failed(s);
+    if (args->json) std::printf("%s\n", Json(resp).c_str()); else PrintInfo(resp);
+    return 0;
+  }
+  if (args->command == "pareto") {
+    pb::ComputeParetoRoutesRequest req;
+    absl::Status bad = ParseWaypoint(args->values.at("--from"), "--from", req.mutable_origin());
+    if (bad.ok()) bad = ParseWaypoint(args->values.at("--to"), "--to", req.mutable_destination());
+    if (bad.ok() && args->values.count("--budget")) {
+      absl::StatusOr<double> b = Number(*args, "--budget");
+      bad = b.status();
+      if (b.ok()) req.set_energy_budget_kwh(*b);
+    }
+    if (bad.ok() && args->values.count("--epsilon")) {
+      absl::StatusOr<double> e = Number(*args, "--epsilon");
+      bad = e.status();
+      if (e.ok()) req.set_epsilon(*e);
+    }
+    if (!bad.ok()) {
+      std::fprintf(stderr, "evr-query: %s\n%s", std::string(bad.message()).c_str(), kUsage);
+      return 2;
+    }
+    if (!geojson.empty()) req.mutable_geometry()->set_geojson(true);
+    pb::ComputeParetoRoutesResponse resp;
+    if (grpc::Status s = stub->ComputeParetoRoutes(&ctx, req, &resp); !s.ok()) return Failed(s);
+    if (args->json) std::printf("%s\n", Json(resp).c_str()); else PrintPareto(resp);
+    if (!geojson.empty()) {
+      std::vector<const pb::Route*> routes;
+      for (const pb::Route& r : resp.routes()) routes.push_back(&r);
+      if (!WriteGeoJson(geojson, routes, {})) {
+        std::fprintf(stderr, "evr-query: cannot write '%s'\n", geojson.c_str());
+        return 1;
+      }
+    }
+    return 0;
+  }
+  absl::StatusOr<pb::PlanChargingRouteRequest> req = PlanRequest(*args);
+  if (!req.ok()) {
+    std::fprintf(stderr, "evr-query: %s\n%s", std::string(req.status().message()).c_str(), kUsage);
+    return 2;
+  }
+  pb::PlanChargingRouteResponse resp;
+  if (grpc::Status s = stub->PlanChargingRoute(&ctx, *req, &resp); !s.ok()) return Failed(s);
+  if (args->json) std::printf("%s\n", Json(resp).c_str()); else PrintPlan(resp);
+  if (!geojson.empty()) {
+    std::vector<const pb::Route*> routes;
+    std::vector<const pb::Stop*> stops;
+    for (const pb::Leg& l : resp.legs()) routes.push_back(&l.route());
+    for (const pb::Stop& s : resp.stops()) stops.push_back(&s);
+    if (!WriteGeoJson(geojson, routes, stops)) {
+      std::fprintf(stderr, "evr-query: cannot write '%s'\n", geojson.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace evr
+
+int main(int argc, char** argv) { return evr::Run(argc, argv); }

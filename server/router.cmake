@@ -1,0 +1,15 @@
+# --- Router -------------------------------------------------------------------------------------
+# evr_router_service: the Router gRPC service, its server wrapper and the CSDB waiting-time oracle.
+add_library(evr_router_service STATIC
+  ${CMAKE_CURRENT_LIST_DIR}/router_service.cc
+  ${CMAKE_CURRENT_LIST_DIR}/router_server.cc
+  ${CMAKE_CURRENT_LIST_DIR}/csdb_oracle.cc)
+target_include_directories(evr_router_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evr_router_service PUBLIC evr_router evr_proto gRPC::grpc++ gRPC::grpc++_reflection
+                      Threads::Threads)
+evr_set_warnings(evr_router_service)
+
+add_executable(router-server ${CMAKE_CURRENT_LIST_DIR}/router_main.cc)
+target_compile_definitions(router-server PRIVATE EVR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(router-server PRIVATE evr_router_service spdlog::spdlog fmt::fmt)
+evr_set_warnings(router-server)

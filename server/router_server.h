@@ -1,0 +1,51 @@
+#ifndef EVROUTE_SERVER_ROUTER_SERVER_H_
+#define EVROUTE_SERVER_ROUTER_SERVER_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "router/dataset.h"
+#include "router/routing_data.h"
+#include "server/router_service.h"
+
+namespace evr::server {
+
+struct RouterServerOptions {
+  std::string listen = "127.0.0.1:50051";  // port 0: pick a free one (see port())
+  std::string dataset;                     // the data set file to map
+  std::string csdb;                        // default CSDB address; empty: none
+  int threads = 0;                         // search workers; 0: one per core
+};
+
+// A running router gRPC server over one mapped data set: the Router service, grpc.health.v1 and
+// server reflection.
+class RouterServer {
+ public:
+  static absl::StatusOr<std::unique_ptr<RouterServer>> Start(const RouterServerOptions& options);
+  ~RouterServer();
+
+  int port() const { return port_; }
+  RouterService& service() { return *service_; }
+  const RoutingData& data() const { return data_; }
+  const DataSet& dataset() const { return *dataset_; }
+  // Health NOT_SERVING, then in-flight calls drain until `drain` has passed (after that they are
+  // cancelled, which stops their searches), then the workers stop.
+  void Shutdown(std::chrono::milliseconds drain);
+
+ private:
+  RouterServer() = default;
+  std::unique_ptr<DataSet> dataset_;
+  RoutingData data_;
+  std::unique_ptr<RouterService> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace evr::server
+
+#endif  // EVROUTE_SERVER_ROUTER_SERVER_H_

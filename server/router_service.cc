@@ -1,0 +1,542 @@
+#include "server/router_service.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/strip.h"
+#include "router/network_summary.h"
+#include "router/planner.h"
+#include "router/route_geometry.h"
+#include "router/vehicle.h"
+
+namespace evr::server {
+namespace {
+
+constexpr double kDefaultSnapM = 5000;
+constexpr int kPolylinePrecision = 6;
+// A CSDB call without a router deadline still must not hang a worker forever.
+constexpr auto kMaxCsdbBudget = std::chrono::seconds(30);
+
+grpc::Status ToGrpc(const absl::Status& s) {
+  if (s.ok()) return grpc::Status::OK;
+  // absl and gRPC share the canonical code numbers.
+  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
+}
+
+
+std::chrono::steady_clock::time_point SteadyDeadline(std::chrono::system_clock::time_point deadline) {
+  const auto left = deadline - std::chrono::system_clock::now();
+  if (left > std::chrono::hours(24 * 365)) return std::chrono::steady_clock::time_point::max();
+  return std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(left);
+}
+
+double WallClockSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Optional proto doubles: unset keeps the default, set must be finite.
+absl::Status CheckFinite(double v, const char* field) {
+  if (!std::isfinite(v)) return absl::InvalidArgumentError(absl::StrCat(field, " must be a finite number, got ", v));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<uint32_t> ParseStation(const std::string& name, uint32_t station_count) {
+  absl::string_view id = name;
+  uint32_t index = 0;
+  if (!absl::ConsumePrefix(&id, "stations/") || id.empty() || !absl::ascii_isdigit(static_cast<unsigned char>(id[0])) ||
+      !absl::SimpleAtoi(id, &index)) {
+    return absl::InvalidArgumentError(absl::StrCat("station name must be 'stations/{id}', got '", name, "'"));
+  }
+  if (index >= station_count) {
+    return absl::NotFoundError(
+        absl::StrCat("unknown station '", name, "': the data set has ", station_count, " stations (0..",
+                     station_count == 0 ? 0 : station_count - 1, ")"));
+  }
+  return index;
+}
+
+std::string StationName(uint32_t i) { return absl::StrCat("stations/", i); }
+
+void SetLatLng(LatLon p, routerpb::LatLng* out) {
+  out->set_lat(p.lat);
+  out->set_lng(p.lon);
+}
+
+double Seconds(uint64_t ms) { return static_cast<double>(ms) / 1000.0; }
+double Kwh(uint64_t mwh) { return static_cast<double>(mwh) / 1e6; }
+
+struct Resolved {
+  uint32_t node = 0;
+  std::optional<uint32_t> station;
+  LatLon location;
+  double distance_m = 0;
+};
+
+absl::StatusOr<double> SnapLimit(double max_snap_distance_m) {
+  if (std::isnan(max_snap_distance_m) || max_snap_distance_m < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_snap_distance_m must be >= 0 (0: 5000 m), got ", max_snap_distance_m));
+  }
+  return max_snap_distance_m == 0 ? kDefaultSnapM : max_snap_distance_m;
+}
+
+absl::StatusOr<Resolved> Resolve(const RoadNetworkView& net, const NodeSnapper& snapper,
+                                 const routerpb::Waypoint& w, double snap_m, const char* which) {
+  const auto prefixed = [which](const absl::Status& s) {
+    return absl::Status(s.code(), absl::StrCat(which, ": ", s.message()));
+  };
+  Resolved r;
+  switch (w.point_case()) {
+    case routerpb::Waypoint::kLocation: {
+      const LatLon p{w.location().lat(), w.location().lng()};
+      absl::StatusOr<NodeSnapper::Result> snapped = snapper.Snap(p, snap_m);
+      if (!snapped.ok()) return prefixed(snapped.status());
+      r.node = snapped->node;
+      r.distance_m = snapped->distance_m;
+      break;
+    }
+    case routerpb::Waypoint::kStation: {
+      absl::StatusOr<uint32_t> s = ParseStation(w.station(), net.station_count());
+      if (!s.ok()) return prefixed(s.status());
+      r.station = *s;
+      r.node = net.station_node[*s];
+      break;
+    }
+    case routerpb::Waypoint::kNode:
+      if (w.node() >= net.node_count()) {
+        return absl::NotFoundError(absl::StrCat(which, ": node ", w.node(), " is not in the network (", net.node_count(),
+                                                " nodes)"));
+      }
+      r.node = w.node();
+      break;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat(which, " is required (location, station or node)"));
+  }
+  r.location = FromFixed(net.node_coord[r.node]);
+  return r;
+}
+
+void FillSnapped(const Resolved& r, routerpb::SnappedWaypoint* out) {
+  out->set_node(r.node);
+  SetLatLng(r.location, out->mutable_location());
+  out->set_distance_m(r.distance_m);
+}
+
+// One route's numbers and, as asked, its geometry. Paths are always unpacked: the length needs them.
+absl::Status FillRoute(const RoutingData& data, uint32_t source, const Cost& cost, uint32_t level,
+                       const std::vector<PathStep>& steps, const routerpb::GeometryOptions& geometry,
+                       routerpb::Route* out) {
+  absl::StatusOr<RouteTrace> trace = TraceRoute(data.network, source, steps);
+  if (!trace.ok()) return absl::InternalError(absl::StrCat("route unpacking failed: ", trace.status().message()));
+  out->set_length_m(trace->length_m);
+  out->set_duration_s(Seconds(cost.time_ms));
+  out->set_energy_kwh(Kwh(cost.energy_mwh));
+  out->set_speed_level(level);
+  out->set_max_speed_kmh(level < data.level_caps.size() ? static_cast<double>(data.level_caps[level]) : 0.0);
+  if (geometry.polyline()) out->set_polyline(EncodePolyline(trace->points, kPolylinePrecision));
+  if (geometry.geojson()) {
+    const std::vector<std::pair<std::string, double>> props = {
+        {"length_m", trace->length_m},  {"duration_s", out->duration_s()}, {"energy_kwh", out->energy_kwh()},
+        {"speed_level", level},         {"max_speed_kmh", out->max_speed_kmh()}};
+    out->set_geojson(LineStringFeature(trace->points, props));
+  }
+  if (geometry.nodes()) {
+    out->mutable_nodes()->Add(trace->nodes.begin(), trace->nodes.end());
+    out->mutable_node_time_s()->Add(trace->node_time_s.begin(), trace->node_time_s.end());
+    out->mutable_node_energy_kwh()->Add(trace->node_energy_kwh.begin(), trace->node_energy_kwh.end());
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Strategy> ToStrategy(routerpb::Strategy s) {
+  switch (s) {
+    case routerpb::STRATEGY_UNSPECIFIED:
+    case routerpb::STRATEGY_ADAPTIVE: return Strategy::kAdaptive;
+    case routerpb::STRATEGY_MIN_CHARGE: return Strategy::kMinCharge;
+    case routerpb::STRATEGY_CHARGE_80: return Strategy::kCharge80;
+    case routerpb::STRATEGY_FULL_CHARGE: return Strategy::kFullCharge;
+    case routerpb::STRATEGY_FASTEST: return Strategy::kFastest;
+    case routerpb::STRATEGY_ECONOMIC: return Strategy::kEconomic;
+    default: return absl::InvalidArgumentError(absl::StrCat("unknown strategy ", static_cast<int>(s)));
+  }
+}
+
+absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v) {
+  Vehicle car;
+  if (!v.preset().empty()) {
+    absl::StatusOr<Vehicle> preset = VehicleFromPreset(v.preset());
+    if (!preset.ok()) return preset.status();
+    car = *std::move(preset);
+  } else if (!v.has_battery_kwh()) {
+    return absl::InvalidArgumentError("vehicle.battery_kwh is required without vehicle.preset");
+  }
+  if (v.has_battery_kwh()) {
+    if (v.preset().empty()) car = GenericVehicle(v.battery_kwh());
+    car.battery_kwh = v.battery_kwh();
+  }
+  if (v.has_initial_soc()) car.initial_soc = v.initial_soc();
+  if (v.has_reserve_soc()) car.reserve_soc = v.reserve_soc();
+  if (v.has_end_soc()) car.end_soc = v.end_soc();
+  if (v.has_max_charge_kw()) car.max_charge_kw = v.max_charge_kw();
+  switch (v.protocol()) {
+    case routerpb::CHARGING_PROTOCOL_UNSPECIFIED:
+    case routerpb::CHARGING_PROTOCOL_CP_CV: car.protocol = ChargingProtocol::kCpCv; break;
+    case routerpb::CHARGING_PROTOCOL_CC_CV: car.protocol = ChargingProtocol::kCcCv; break;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("unknown vehicle.protocol ", static_cast<int>(v.protocol())));
+  }
+  if (v.has_energy()) {
+    PaperEnergyModel::Coefficients c = car.energy_model.coefficients();
+    if (v.energy().has_constant_kwh_per_km()) c.constant_kwh_per_km = v.energy().constant_kwh_per_km();
+    if (v.energy().has_drag_divisor()) c.drag_divisor = v.energy().drag_divisor();
+    if (v.energy().has_speed_numerator()) c.speed_numerator = v.energy().speed_numerator();
+    car.energy_model = PaperEnergyModel(c);
+  }
+  if (absl::Status s = ValidateVehicle(car); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("vehicle: ", s.message()));
+  }
+  return car;
+}
+
+void FillStats(const PlanStats& s, double search_ms, uint64_t csdb_calls, routerpb::SearchStats* out) {
+  out->set_search_ms(search_ms);
+  out->set_pareto_queries(s.pareto_queries);
+  out->set_exact_evaluations(s.exact_evaluations);
+  out->set_expanded(s.expanded);
+  out->set_oracle_queries(s.oracle_queries);
+  out->set_oracle_batches(s.oracle_batches);
+  out->set_csdb_calls(csdb_calls);
+}
+
+}  // namespace
+
+// The per-thread query objects of one worker.
+struct RouterService::Worker {
+  Worker(const RoutingData& data, std::shared_ptr<const StationDistances> distances)
+      : planner(data, std::move(distances)), router(data) {}
+  Planner planner;
+  ParetoRouter router;
+};
+
+// One call: its interrupt follows the deadline and the client's cancellation. Deletes itself once
+// gRPC is done with it (after Finish).
+class RouterService::Call final : public grpc::ServerUnaryReactor {
+ public:
+  explicit Call(grpc::CallbackServerContext* ctx)
+      : deadline_(ctx->deadline()), interrupt_(SteadyDeadline(ctx->deadline())) {}
+  void OnCancel() override { interrupt_.Cancel(); }
+  void OnDone() override { delete this; }
+  CallInterrupt& interrupt() { return interrupt_; }
+  std::chrono::system_clock::time_point deadline() const { return deadline_; }
+
+ private:
+  std::chrono::system_clock::time_point deadline_;
+  CallInterrupt interrupt_;
+};
+
+RouterService::RouterService(const DataSet& dataset, const RoutingData& data, Options options)
+    : dataset_(dataset), data_(data), options_(std::move(options)), snapper_(data.network) {
+  const RoadNetworkView& net = data_.network;
+  const NetworkFigures figures = ComputeFigures(net);
+  info_.set_path(options_.dataset_path);
+  info_.set_format_version(dataset_.version());
+  info_.set_fingerprint(absl::StrFormat("%016x", dataset_.fingerprint()));
+  info_.set_nodes(net.node_count());
+  info_.set_arcs(net.arc_count());
+  info_.set_stations(net.station_count());
+  if (net.node_count() > 0) {
+    SetLatLng(figures.min_corner, info_.mutable_bbox_min());
+    SetLatLng(figures.max_corner, info_.mutable_bbox_max());
+  }
+  for (float cap : data_.level_caps) info_.add_speed_level_caps_kmh(static_cast<double>(cap));
+  info_.set_has_station_trees(!data_.trees.empty());
+  info_.set_has_station_table(data_.table.has_value());
+  for (const std::string& name : VehiclePresetNames()) info_.add_vehicle_presets(name);
+  info_.set_total_length_km(figures.km_total);
+  for (uint32_t s = 0; s < net.station_count(); ++s) {
+    routerpb::StationInfo* st = station_list_.Add();
+    st->set_name(StationName(s));
+    SetLatLng(FromFixed(net.station_coord[s]), st->mutable_location());
+    st->set_node(net.station_node[s]);
+    st->set_charge_points(net.station_points[s]);
+    st->set_max_power_kw(static_cast<double>(net.station_max_kw[s]));
+    st->set_snap_distance_m(static_cast<double>(net.station_snap_m[s]));
+  }
+  int threads = options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, threads);
+  distances_ = StationDistances::Build(data_, threads);
+  for (int i = 0; i < threads; ++i) workers_.emplace_back([this] { WorkerLoop(); });
+}
+
+RouterService::~RouterService() { Shutdown(); }
+
+void RouterService::Shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_) return;
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+void RouterService::Submit(Job job) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    queue_.push_back(std::move(job));
+  }
+  cv_.notify_one();
+}
+
+void RouterService::WorkerLoop() {
+  Worker worker(data_, distances_);
+  while (true) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping, and everything queued is done
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    job(worker);
+  }
+}
+
+grpc::ServerUnaryReactor* RouterService::GetDatasetInfo(grpc::CallbackServerContext* ctx,
+                                                        const routerpb::GetDatasetInfoRequest* req,
+                                                        routerpb::DatasetInfo* resp) {
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  *resp = info_;
+  if (req->include_stations()) *resp->mutable_station_list() = station_list_;
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServerContext* ctx,
+                                                             const routerpb::ComputeParetoRoutesRequest* req,
+                                                             routerpb::ComputeParetoRoutesResponse* resp) {
+  Call* call = new Call(ctx);
+  const auto fail = [call](const absl::Status& s) {
+    call->Finish(ToGrpc(s));
+    return call;
+  };
+  absl::StatusOr<double> snap_m = SnapLimit(req->max_snap_distance_m());
+  if (!snap_m.ok()) return fail(snap_m.status());
+  absl::StatusOr<Resolved> from = Resolve(data_.network, snapper_, req->origin(), *snap_m, "origin");
+  if (!from.ok()) return fail(from.status());
+  absl::StatusOr<Resolved> to = Resolve(data_.network, snapper_, req->destination(), *snap_m, "destination");
+  if (!to.ok()) return fail(to.status());
+  uint64_t budget_mwh = kInfDistance;
+  if (req->has_energy_budget_kwh()) {
+    const double b = req->energy_budget_kwh();
+    if (!(b >= 0) || !std::isfinite(b)) {
+      return fail(absl::InvalidArgumentError(absl::StrCat("energy_budget_kwh must be >= 0 and finite, got ", b)));
+    }
+    budget_mwh = static_cast<uint64_t>(std::min(b * 1e6, 1e15));
+  }
+  const double epsilon = req->epsilon();
+  if (!(epsilon >= 0) || !std::isfinite(epsilon)) {
+    return fail(absl::InvalidArgumentError(absl::StrCat("epsilon must be >= 0 and finite, got ", epsilon)));
+  }
+  FillSnapped(*from, resp->mutable_origin());
+  FillSnapped(*to, resp->mutable_destination());
+  Submit([this, call, req, resp, source = from->node, target = to->node, budget_mwh, epsilon](Worker& w) {
+    CallInterrupt& interrupt = call->interrupt();
+    if (absl::Status s = interrupt.Check(); !s.ok()) {
+      interrupted_.fetch_add(1, std::memory_order_relaxed);
+      call->Finish(ToGrpc(s));
+      return;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    w.router.set_interrupt(&interrupt);
+    std::vector<ParetoRoute> routes = w.router.Routes(source, target, budget_mwh, epsilon, /*with_paths=*/true);
+    const absl::Status stopped = w.router.interrupted();
+    w.router.set_interrupt(nullptr);
+    if (!stopped.ok()) {
+      interrupted_.fetch_add(1, std::memory_order_relaxed);
+      call->Finish(ToGrpc(stopped));
+      return;
+    }
+    for (const ParetoRoute& r : routes) {
+      if (absl::Status s = FillRoute(data_, source, r.cost, r.level, r.steps, req->geometry(), resp->add_routes());
+          !s.ok()) {
+        call->Finish(ToGrpc(s));
+        return;
+      }
+    }
+    routerpb::SearchStats* stats = resp->mutable_stats();
+    stats->set_search_ms(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    stats->set_pareto_queries(1);
+    call->Finish(grpc::Status::OK);
+  });
+  return call;
+}
+
+grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerContext* ctx,
+                                                           const routerpb::PlanChargingRouteRequest* req,
+                                                           routerpb::PlanChargingRouteResponse* resp) {
+  Call* call = new Call(ctx);
+  const auto fail = [call](const absl::Status& s) {
+    call->Finish(ToGrpc(s));
+    return call;
+  };
+  const RoadNetworkView& net = data_.network;
+  absl::StatusOr<double> snap_m = SnapLimit(req->max_snap_distance_m());
+  if (!snap_m.ok()) return fail(snap_m.status());
+  absl::StatusOr<Resolved> from = Resolve(net, snapper_, req->origin(), *snap_m, "origin");
+  if (!from.ok()) return fail(from.status());
+  absl::StatusOr<Resolved> to = Resolve(net, snapper_, req->destination(), *snap_m, "destination");
+  if (!to.ok()) return fail(to.status());
+
+  PlanRequest plan_req;
+  plan_req.origin = from->node;
+  plan_req.origin_station = from->station;
+  plan_req.destination = to->node;
+  plan_req.with_paths = true;
+  if (absl::Status s = CheckFinite(req->departure_time(), "departure_time"); !s.ok()) return fail(s);
+  if (req->departure_time() < 0) return fail(absl::InvalidArgumentError("departure_time must be >= 0 (0: now)"));
+  plan_req.departure_s = req->departure_time() == 0 ? WallClockSeconds() : req->departure_time();
+  absl::StatusOr<Vehicle> car = ToVehicle(req->vehicle());
+  if (!car.ok()) return fail(car.status());
+  plan_req.vehicle = *std::move(car);
+  absl::StatusOr<Strategy> strategy = ToStrategy(req->strategy());
+  if (!strategy.ok()) return fail(strategy.status());
+  plan_req.strategy = *strategy;
+
+  const routerpb::StationFilter& filter = req->station_filter();
+  if (!(filter.min_power_kw() >= 0) || !std::isfinite(filter.min_power_kw())) {
+    return fail(absl::InvalidArgumentError(
+        absl::StrCat("station_filter.min_power_kw must be >= 0, got ", filter.min_power_kw())));
+  }
+  if (filter.min_power_kw() > 0 || filter.exclude_stations_size() > 0) {
+    plan_req.station_excluded.assign(net.station_count(), false);
+    for (uint32_t s = 0; s < net.station_count(); ++s) {
+      if (static_cast<double>(net.station_max_kw[s]) < filter.min_power_kw()) plan_req.station_excluded[s] = true;
+    }
+    for (const std::string& name : filter.exclude_stations()) {
+      absl::StatusOr<uint32_t> s = ParseStation(name, net.station_count());
+      if (!s.ok()) return fail(absl::Status(s.status().code(), absl::StrCat("station_filter: ", s.status().message())));
+      plan_req.station_excluded[*s] = true;
+    }
+  }
+
+  const routerpb::CsdbOptions& csdb = req->csdb();
+  std::shared_ptr<csdb::v1::Csdb::Stub> stub;
+  CsdbOracle::Options oracle_options;
+  bool fallback_now = false;  // waits wanted, but no CSDB to ask and the request allows zeros
+  if (csdb.enabled()) {
+    const std::string& address = csdb.address().empty() ? options_.csdb_address : csdb.address();
+    if (csdb.has_now()) {
+      if (absl::Status s = CheckFinite(csdb.now(), "csdb.now"); !s.ok()) return fail(s);
+      oracle_options.now = csdb.now();
+    }
+    if (address.empty()) {
+      if (!csdb.fallback_to_zero_waits()) {
+        return fail(absl::InvalidArgumentError(
+            "csdb.enabled needs csdb.address: this router-server was started without --csdb"));
+      }
+      fallback_now = true;
+    } else {
+      stub = csdb_.Get(address);
+    }
+    oracle_options.scenario = csdb.scenario();
+    if (!oracle_options.scenario.empty() && !absl::StartsWith(oracle_options.scenario, "scenarios/")) {
+      oracle_options.scenario = absl::StrCat("scenarios/", oracle_options.scenario);
+    }
+    oracle_options.use_statistics = csdb.use_statistics();
+    oracle_options.deadline = std::min(call->deadline(), std::chrono::system_clock::now() + kMaxCsdbBudget);
+  }
+  FillSnapped(*from, resp->mutable_origin());
+  FillSnapped(*to, resp->mutable_destination());
+  resp->set_strategy(StrategyName(plan_req.strategy));
+  resp->set_waits_fallback(fallback_now);
+
+  Submit([this, call, req, resp, plan_req = std::move(plan_req), stub = std::move(stub), oracle_options,
+          fallback = csdb.fallback_to_zero_waits()](Worker& w) mutable {
+    CallInterrupt& interrupt = call->interrupt();
+    const auto stop = [&](const absl::Status& s) {
+      if (s.code() == absl::StatusCode::kDeadlineExceeded || s.code() == absl::StatusCode::kCancelled) {
+        interrupted_.fetch_add(1, std::memory_order_relaxed);
+      }
+      call->Finish(ToGrpc(s));
+    };
+    if (absl::Status s = interrupt.Check(); !s.ok()) return stop(s);
+    const auto start = std::chrono::steady_clock::now();
+    plan_req.interrupt = &interrupt;
+    std::optional<CsdbOracle> oracle;
+    if (stub) {
+      oracle.emplace(stub.get(), oracle_options);
+      if (!fallback) interrupt.set_oracle(&*oracle);
+    }
+    const ZeroOracle zero;
+    absl::StatusOr<Plan> plan = w.planner.PlanTrip(plan_req, oracle ? static_cast<const WaitingOracle&>(*oracle) : zero);
+    interrupt.set_oracle(nullptr);
+    if (absl::Status s = interrupt.CheckCall(); !s.ok()) return stop(s);
+    if (oracle && !oracle->failed().ok()) {
+      if (!fallback) return stop(oracle->failed());
+      // Waits asked before the failure may be real and later ones zero: plan again on zeros
+      // alone so that the answer is one consistent zero-wait plan.
+      resp->set_waits_fallback(true);
+      plan = w.planner.PlanTrip(plan_req, zero);
+    }
+    if (!plan.ok()) return stop(plan.status());
+    if (plan->status == PlanStatus::kUnreachable) {
+      return stop(absl::FailedPreconditionError(absl::StrCat("unreachable: ", plan->reason)));
+    }
+    const RoadNetworkView& n = data_.network;
+    double length_m = 0, energy_kwh = 0;
+    for (const PlanLeg& leg : plan->legs) {
+      routerpb::Leg* out = resp->add_legs();
+      if (absl::Status s = FillRoute(data_, leg.from_node, leg.cost, leg.level, leg.steps, req->geometry(),
+                                     out->mutable_route());
+          !s.ok()) {
+        return stop(s);
+      }
+      out->set_departure_time(leg.departure_s);
+      out->set_arrival_time(leg.arrival_s);
+      out->set_soc_start(leg.soc_start);
+      out->set_soc_end(leg.soc_end);
+      length_m += out->route().length_m();
+      energy_kwh += out->route().energy_kwh();
+    }
+    for (const PlanStop& stop_at : plan->stops) {
+      routerpb::Stop* out = resp->add_stops();
+      const uint32_t s = stop_at.station;
+      out->set_station(StationName(s));
+      SetLatLng(FromFixed(n.station_coord[s]), out->mutable_location());
+      out->set_max_power_kw(static_cast<double>(n.station_max_kw[s]));
+      out->set_charge_points(n.station_points[s]);
+      out->set_arrival_time(stop_at.arrival_s);
+      out->set_expected_wait_s(stop_at.wait_s);
+      out->set_soc_in(stop_at.soc_in);
+      out->set_soc_out(stop_at.soc_out);
+      out->set_charge_s(stop_at.charge_s);
+      out->set_energy_kwh(plan_req.vehicle.KwhOfSoc(stop_at.soc_out - stop_at.soc_in));
+      out->set_departure_time(stop_at.departure_s);
+    }
+    routerpb::PlanTotals* totals = resp->mutable_totals();
+    totals->set_driving_s(plan->driving_s);
+    totals->set_waiting_s(plan->waiting_s);
+    totals->set_charging_s(plan->charging_s);
+    totals->set_total_s(plan->total_s);
+    totals->set_length_m(length_m);
+    totals->set_energy_kwh(energy_kwh);
+    totals->set_arrival_time(plan->arrival_s);
+    FillStats(plan->stats,
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
+              oracle ? oracle->calls() : 0, resp->mutable_stats());
+    call->Finish(grpc::Status::OK);
+  });
+  return call;
+}
+
+}  // namespace evr::server

@@ -1,0 +1,91 @@
+#ifndef EVROUTE_SERVER_ROUTER_SERVICE_H_
+#define EVROUTE_SERVER_ROUTER_SERVICE_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "proto/router.grpc.pb.h"
+#include "router/dataset.h"
+#include "router/node_snap.h"
+#include "router/routing_data.h"
+#include "router/station_distances.h"
+#include "server/csdb_oracle.h"
+
+namespace evr::server {
+
+namespace routerpb = ::evr::router::v1;
+
+// The router over gRPC (callback API): translates requests into core types, runs the search and
+// translates the result back. Stateless apart from the immutable data set it maps.
+//
+// Threads: the gRPC callback threads only parse and answer; every search runs on a pool of
+// `threads` workers, each owning its Planner and ParetoRouter (the per-thread query objects), so
+// at most `threads` searches run at once and the rest queue. A queued call whose deadline passes
+// or that the client cancels is answered without searching.
+class RouterService final : public routerpb::Router::CallbackService {
+ public:
+  struct Options {
+    std::string dataset_path;  // reported by GetDatasetInfo
+    std::string csdb_address;  // default CSDB for plans; empty: requests must name one
+    int threads = 0;           // 0: std::thread::hardware_concurrency()
+  };
+  // `dataset` and `data` must outlive the service.
+  RouterService(const DataSet& dataset, const RoutingData& data, Options options);
+  ~RouterService() override;
+
+  // Lets the workers finish what is queued, then stops them. Call after the gRPC server has
+  // shut down (in-flight calls need the workers to finish).
+  void Shutdown();
+
+  int threads() const { return static_cast<int>(workers_.size()); }
+  // Searches stopped by a deadline or a cancellation (for tests and metrics).
+  uint64_t interrupted_searches() const { return interrupted_.load(std::memory_order_relaxed); }
+
+  grpc::ServerUnaryReactor* ComputeParetoRoutes(grpc::CallbackServerContext* ctx,
+                                                const routerpb::ComputeParetoRoutesRequest* req,
+                                                routerpb::ComputeParetoRoutesResponse* resp) override;
+  grpc::ServerUnaryReactor* PlanChargingRoute(grpc::CallbackServerContext* ctx,
+                                              const routerpb::PlanChargingRouteRequest* req,
+                                              routerpb::PlanChargingRouteResponse* resp) override;
+  grpc::ServerUnaryReactor* GetDatasetInfo(grpc::CallbackServerContext* ctx,
+                                           const routerpb::GetDatasetInfoRequest* req,
+                                           routerpb::DatasetInfo* resp) override;
+
+ private:
+  class Call;
+  struct Worker;
+  using Job = std::function<void(Worker&)>;
+
+  void Submit(Job job);
+  void WorkerLoop();
+
+  const DataSet& dataset_;
+  const RoutingData& data_;
+  Options options_;
+  NodeSnapper snapper_;
+  std::shared_ptr<const StationDistances> distances_;  // shared by every worker's Planner
+  routerpb::DatasetInfo info_;  // without the station list
+  google::protobuf::RepeatedPtrField<routerpb::StationInfo> station_list_;
+  CsdbChannels csdb_;
+  std::atomic<uint64_t> interrupted_{0};
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Job> queue_;
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace evr::server
+
+#endif  // EVROUTE_SERVER_ROUTER_SERVICE_H_

@@ -1,0 +1,17 @@
+# The router server's end-to-end tests (gRPC on loopback, with a real CSDB) and its CLI test.
+if(TARGET evr_router_service AND TARGET evr_csdb_service)
+  add_executable(evr_server_router_tests test_main.cc ${CMAKE_CURRENT_LIST_DIR}/server_router_test.cc)
+  target_link_libraries(evr_server_router_tests PRIVATE evr_router_service evr_csdb_service Catch2::Catch2
+                        Threads::Threads)
+  target_compile_definitions(evr_server_router_tests PRIVATE EVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             EVR_PREPARE_BINARY="$<TARGET_FILE:evr-prepare>")
+  add_dependencies(evr_server_router_tests evr-prepare)
+  evr_set_warnings(evr_server_router_tests)
+  catch_discover_tests(evr_server_router_tests TEST_PREFIX "router server: "
+                       PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(TARGET evr-query)
+    add_test(NAME router_cli COMMAND ${CMAKE_CURRENT_LIST_DIR}/router_cli_test.sh $<TARGET_FILE:router-server>
+             $<TARGET_FILE:csdb-server> $<TARGET_FILE:evr-query> $<TARGET_FILE:evr-prepare>)
+    set_tests_properties(router_cli PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
+endif()

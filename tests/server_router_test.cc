@@ -1,0 +1,708 @@
+// The router server end to end on loopback: a real RouterServer (in process, port 0) over data
+// sets prepared from EVR_DATA_DIR by evr-prepare, and a real CsdbServer for waits. Answers are
+// compared with the core called directly; every error status, health, reflection, deadlines,
+// cancellation, CSDB waits and outages, and concurrent clients are covered.
+#include <google/protobuf/unknown_field_set.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <random>
+#include <thread>
+
+#include "csdb/database.h"
+#include "proto/csdb.grpc.pb.h"
+#include "proto/router.grpc.pb.h"
+#include "router/planner.h"
+#include "router/route_geometry.h"
+#include "router/station_distances.h"
+#include "server/csdb_server.h"
+#include "server/csdb_stations.h"
+#include "server/router_server.h"
+#include "tests/test_data.h"
+
+namespace evr::server {
+namespace {
+
+namespace pb = ::evr::router::v1;
+namespace cpb = ::evr::csdb::v1;
+
+constexpr double kDepart = 1'700'000'000;  // a fixed clock: plans and CSDB answers repeat
+constexpr LatLon kHamburg{53.55, 9.99}, kMunich{48.14, 11.58}, kFrankfurt{50.11, 8.68};
+
+// Prepares a data set once per process with evr-prepare; empty when the inputs are missing.
+std::string PreparedDataSet(const std::string& name) {
+  static std::map<std::string, std::string> done;
+  if (auto it = done.find(name); it != done.end()) return it->second;
+  const std::optional<std::string> stations = testing::DataFile("charging/bnetza-ladesaeulenregister-2022-01-01.csv");
+  const std::optional<std::string> roads = testing::DataFile(
+      name == "germany" ? "roads/de-etisplus-impact-graph.graphml" : "osm/heidelberg-ors.osm.pbf");
+  std::string path;
+  if (stations && roads) {
+    path = (std::filesystem::temp_directory_path() / ("evr_server_router_test_" + name + "_" +
+                                                      std::to_string(::getpid()) + ".evr")).string();
+    const std::string cmd = std::string(EVR_PREPARE_BINARY) + " --roads '" + *roads + "' --stations '" + *stations +
+                            "' --max-snap-km 2 --no-progress --log-level warn" +
+                            (name == "germany" ? " --profile autobahn" : "") + " --out '" + path + "' >/dev/null";
+    if (std::system(cmd.c_str()) != 0) path.clear();
+  }
+  done[name] = path;
+  return path;
+}
+
+// Removes the prepared files at exit.
+struct Cleanup {
+  ~Cleanup() {
+    for (const char* name : {"germany", "heidelberg"}) {
+      std::filesystem::remove(std::filesystem::temp_directory_path() /
+                              (std::string("evr_server_router_test_") + name + "_" + std::to_string(::getpid()) + ".evr"));
+    }
+  }
+} cleanup;
+
+#define EVR_REQUIRE_DATASET(var, name)                                           \
+  const std::string var = PreparedDataSet(name);                                 \
+  if (var.empty()) {                                                             \
+    WARN("skipped: the " << name << " inputs are not under EVR_DATA_DIR");       \
+    return;                                                                      \
+  }
+
+std::unique_ptr<grpc::ClientContext> Ctx(int timeout_ms = 60'000) {
+  auto ctx = std::make_unique<grpc::ClientContext>();
+  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(timeout_ms));
+  return ctx;
+}
+
+struct Router {
+  std::unique_ptr<RouterServer> server;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<pb::Router::Stub> stub;
+
+  explicit Router(const std::string& dataset, const std::string& csdb = "", int threads = 2) {
+    RouterServerOptions o;
+    o.listen = "127.0.0.1:0";
+    o.dataset = dataset;
+    o.csdb = csdb;
+    o.threads = threads;
+    auto started = RouterServer::Start(o);
+    REQUIRE(started.ok());
+    server = *std::move(started);
+    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials());
+    stub = pb::Router::NewStub(channel);
+  }
+  const RoutingData& data() const { return server->data(); }
+};
+
+struct Csdb {
+  std::unique_ptr<csdb::Database> db;
+  std::unique_ptr<CsdbServer> server;
+  std::unique_ptr<cpb::Csdb::Stub> stub;
+  std::string address;
+
+  explicit Csdb(const std::string& dataset) {
+    absl::StatusOr<std::vector<csdb::Station>> stations = LoadStationsFromDataSet(dataset);
+    REQUIRE(stations.ok());
+    db = std::make_unique<csdb::Database>(*std::move(stations), nullptr);
+    REQUIRE(db->Restore().ok());
+    auto started = CsdbServer::Start(db.get(), {"127.0.0.1:0", "", "", ""});
+    REQUIRE(started.ok());
+    server = *std::move(started);
+    address = "127.0.0.1:" + std::to_string(server->port());
+    stub = cpb::Csdb::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  }
+};
+
+void SetPoint(LatLon p, pb::Waypoint* w) {
+  w->mutable_location()->set_lat(p.lat);
+  w->mutable_location()->set_lng(p.lon);
+}
+
+pb::PlanChargingRouteRequest PlanReq(LatLon from, LatLon to, double battery, pb::Strategy strategy) {
+  pb::PlanChargingRouteRequest req;
+  SetPoint(from, req.mutable_origin());
+  SetPoint(to, req.mutable_destination());
+  req.set_departure_time(kDepart);
+  req.mutable_vehicle()->set_battery_kwh(battery);
+  req.set_strategy(strategy);
+  return req;
+}
+
+grpc::StatusCode Code(Router& r, const pb::PlanChargingRouteRequest& req, std::string* message = nullptr) {
+  pb::PlanChargingRouteResponse resp;
+  const grpc::Status s = r.stub->PlanChargingRoute(Ctx().get(), req, &resp);
+  if (message) *message = s.error_message();
+  return s.error_code();
+}
+
+grpc::StatusCode ParetoCode(Router& r, const pb::ComputeParetoRoutesRequest& req, std::string* message = nullptr) {
+  pb::ComputeParetoRoutesResponse resp;
+  const grpc::Status s = r.stub->ComputeParetoRoutes(Ctx().get(), req, &resp);
+  if (message) *message = s.error_message();
+  return s.error_code();
+}
+
+// Random road nodes (not stations) of a network, as node waypoints.
+std::vector<uint32_t> RoadNodes(const RoadNetworkView& n, size_t count, uint32_t seed) {
+  std::vector<bool> is_station(n.node_count(), false);
+  for (uint32_t s : n.station_node) is_station[s] = true;
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<uint32_t> pick(0, n.node_count() - 1);
+  std::vector<uint32_t> out;
+  while (out.size() < count) {
+    const uint32_t v = pick(rng);
+    if (!is_station[v]) out.push_back(v);
+  }
+  return out;
+}
+
+TEST_CASE("GetDatasetInfo describes the mapped data set", "[router_server]") {
+  for (const char* name : {"heidelberg", "germany"}) {
+    EVR_REQUIRE_DATASET(path, name);
+    Router r(path);
+    pb::GetDatasetInfoRequest req;
+    req.set_include_stations(true);
+    pb::DatasetInfo info;
+    REQUIRE(r.stub->GetDatasetInfo(Ctx().get(), req, &info).ok());
+    const RoadNetworkView& n = r.data().network;
+    CHECK(info.path() == path);
+    CHECK(info.nodes() == n.node_count());
+    CHECK(info.arcs() == n.arc_count());
+    CHECK(info.stations() == n.station_count());
+    CHECK(std::stoull(info.fingerprint(), nullptr, 16) == r.server->dataset().fingerprint());
+    CHECK(info.speed_level_caps_kmh_size() == static_cast<int>(r.data().level_caps.size()));
+    CHECK(info.has_station_trees() == !r.data().trees.empty());
+    CHECK(info.total_length_km() > 0);
+    REQUIRE(info.station_list_size() == static_cast<int>(n.station_count()));
+    for (uint32_t s = 0; s < n.station_count(); ++s) {
+      const pb::StationInfo& st = info.station_list(static_cast<int>(s));
+      CHECK(st.name() == "stations/" + std::to_string(s));
+      CHECK(st.node() == n.station_node[s]);
+      CHECK(st.location().lat() == Approx(FromFixed(n.station_coord[s]).lat));
+      CHECK(info.bbox_min().lat() <= FromFixed(n.node_coord[st.node()]).lat);
+      CHECK(info.bbox_max().lng() >= FromFixed(n.node_coord[st.node()]).lon);
+    }
+    req.set_include_stations(false);
+    REQUIRE(r.stub->GetDatasetInfo(Ctx().get(), req, &info).ok());
+    CHECK(info.station_list_size() == 0);
+  }
+}
+
+TEST_CASE("ComputeParetoRoutes equals the core's Pareto sets, with geometry", "[router_server]") {
+  for (const char* name : {"heidelberg", "germany"}) {
+    EVR_REQUIRE_DATASET(path, name);
+    Router r(path);
+    const RoadNetworkView& n = r.data().network;
+    ParetoRouter core(r.data());
+    const std::vector<uint32_t> nodes = RoadNodes(n, 12, 5);
+    for (size_t i = 0; i + 1 < nodes.size(); i += 2) {
+      pb::ComputeParetoRoutesRequest req;
+      req.mutable_origin()->set_node(nodes[i]);
+      req.mutable_destination()->set_node(nodes[i + 1]);
+      req.mutable_geometry()->set_polyline(true);
+      req.mutable_geometry()->set_nodes(true);
+      req.mutable_geometry()->set_geojson(i == 0);
+      pb::ComputeParetoRoutesResponse resp;
+      REQUIRE(r.stub->ComputeParetoRoutes(Ctx().get(), req, &resp).ok());
+      const std::vector<ParetoRoute> want = core.Routes(nodes[i], nodes[i + 1], kInfDistance, 0, true);
+      REQUIRE(resp.routes_size() == static_cast<int>(want.size()));
+      CHECK(resp.origin().node() == nodes[i]);
+      for (size_t k = 0; k < want.size(); ++k) {
+        const pb::Route& got = resp.routes(static_cast<int>(k));
+        CHECK(std::llround(got.duration_s() * 1000) == static_cast<long long>(want[k].cost.time_ms));
+        CHECK(std::llround(got.energy_kwh() * 1e6) == static_cast<long long>(want[k].cost.energy_mwh));
+        CHECK(got.speed_level() == want[k].level);
+        // The nodes follow the steps; the last cumulative time and energy are the route's.
+        REQUIRE(got.nodes_size() == static_cast<int>(want[k].steps.size() + 1));
+        CHECK(got.nodes(0) == nodes[i]);
+        CHECK(got.nodes(got.nodes_size() - 1) == nodes[i + 1]);
+        CHECK(got.node_time_s(got.node_time_s_size() - 1) == Approx(got.duration_s()));
+        CHECK(got.node_energy_kwh(got.node_energy_kwh_size() - 1) == Approx(got.energy_kwh()));
+        double length = 0;
+        for (const PathStep& s : want[k].steps) length += static_cast<double>(n.length_m[s.arc]);
+        CHECK(got.length_m() == Approx(length));
+        absl::StatusOr<std::vector<LatLon>> line = DecodePolyline(got.polyline(), 6);
+        REQUIRE(line.ok());
+        REQUIRE(line->size() >= 2);
+        CHECK(line->front().lat == Approx(FromFixed(n.node_coord[nodes[i]]).lat).margin(1e-6));
+        CHECK(line->back().lon == Approx(FromFixed(n.node_coord[nodes[i + 1]]).lon).margin(1e-6));
+        CHECK(got.geojson().empty() == (i != 0));
+      }
+      // A budget below the most economic route leaves nothing; one at it keeps that route.
+      if (!want.empty()) {
+        req.set_energy_budget_kwh(static_cast<double>(want.back().cost.energy_mwh) / 1e6);
+        req.clear_geometry();
+        resp.Clear();
+        REQUIRE(r.stub->ComputeParetoRoutes(Ctx().get(), req, &resp).ok());
+        REQUIRE(resp.routes_size() >= 1);
+        CHECK(resp.routes(resp.routes_size() - 1).energy_kwh() == Approx(static_cast<double>(want.back().cost.energy_mwh) / 1e6));
+        CHECK(resp.routes(0).polyline().empty());
+      }
+    }
+  }
+}
+
+TEST_CASE("PlanChargingRoute equals the core's plan for every strategy", "[router_server]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Router r(path);
+  Planner core(r.data(), StationDistances::Build(r.data(), 1));
+  const pb::Strategy strategies[] = {pb::STRATEGY_ADAPTIVE,    pb::STRATEGY_MIN_CHARGE, pb::STRATEGY_CHARGE_80,
+                                     pb::STRATEGY_FULL_CHARGE, pb::STRATEGY_FASTEST,    pb::STRATEGY_ECONOMIC};
+  const std::pair<LatLon, LatLon> trips[] = {{kHamburg, kMunich}, {kFrankfurt, kHamburg}};
+  for (const auto& [from, to] : trips) {
+    for (pb::Strategy strategy : strategies) {
+      pb::PlanChargingRouteRequest req = PlanReq(from, to, 40, strategy);
+      req.mutable_geometry()->set_polyline(true);
+      pb::PlanChargingRouteResponse resp;
+      REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+      PlanRequest want_req;
+      want_req.origin = resp.origin().node();
+      want_req.destination = resp.destination().node();
+      want_req.departure_s = kDepart;
+      want_req.vehicle = GenericVehicle(40);
+      want_req.strategy = static_cast<Strategy>(static_cast<int>(strategy) - 1);
+      absl::StatusOr<Plan> want = core.PlanTrip(want_req, ZeroOracle());
+      REQUIRE(want.ok());
+      REQUIRE(want->status == PlanStatus::kOk);
+      CHECK(resp.strategy() == StrategyName(want_req.strategy));
+      CHECK(resp.totals().total_s() == Approx(want->total_s));
+      CHECK(resp.totals().charging_s() == Approx(want->charging_s));
+      CHECK(resp.totals().driving_s() == Approx(want->driving_s));
+      CHECK(resp.totals().arrival_time() == Approx(want->arrival_s));
+      REQUIRE(resp.stops_size() == static_cast<int>(want->stops.size()));
+      REQUIRE(resp.legs_size() == static_cast<int>(want->legs.size()));
+      double length = 0;
+      for (size_t i = 0; i < want->stops.size(); ++i) {
+        CHECK(resp.stops(static_cast<int>(i)).station() == "stations/" + std::to_string(want->stops[i].station));
+        CHECK(resp.stops(static_cast<int>(i)).soc_out() == Approx(want->stops[i].soc_out));
+        CHECK(resp.stops(static_cast<int>(i)).expected_wait_s() == 0);
+      }
+      for (const pb::Leg& leg : resp.legs()) {
+        CHECK_FALSE(leg.route().polyline().empty());
+        length += leg.route().length_m();
+      }
+      CHECK(resp.totals().length_m() == Approx(length));
+      CHECK(resp.totals().length_m() > 400'000);  // Hamburg-Munich, Frankfurt-Hamburg by road
+    }
+  }
+}
+
+TEST_CASE("A station origin means the car stands there and filters exclude stations", "[router_server]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Router r(path);
+  const RoadNetworkView& n = r.data().network;
+  Planner core(r.data(), StationDistances::Build(r.data(), 1));
+  pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
+  req.mutable_origin()->set_station("stations/0");
+  req.mutable_vehicle()->set_initial_soc(0.1);
+  pb::PlanChargingRouteResponse resp;
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  PlanRequest want_req;
+  want_req.origin_station = 0;
+  want_req.destination = resp.destination().node();
+  want_req.departure_s = kDepart;
+  want_req.vehicle = GenericVehicle(40);
+  want_req.vehicle.initial_soc = 0.1;
+  absl::StatusOr<Plan> want = core.PlanTrip(want_req, ZeroOracle());
+  REQUIRE(want.ok());
+  CHECK(resp.origin().node() == n.station_node[0]);
+  CHECK(resp.totals().total_s() == Approx(want->total_s));
+  REQUIRE(resp.stops_size() == static_cast<int>(want->stops.size()));
+
+  // Only stations of at least 300 kW, and not the first one used without the filter.
+  req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
+  resp.Clear();
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  REQUIRE(resp.stops_size() > 0);
+  const std::string first = resp.stops(0).station();
+  req.mutable_station_filter()->set_min_power_kw(300);
+  req.mutable_station_filter()->add_exclude_stations(first);
+  resp.Clear();
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  for (const pb::Stop& s : resp.stops()) {
+    CHECK(s.max_power_kw() >= 300);
+    CHECK(s.station() != first);
+  }
+}
+
+TEST_CASE("Bad requests get the documented status codes", "[router_server]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Router r(path);
+  const auto invalid = grpc::StatusCode::INVALID_ARGUMENT;
+  pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
+  REQUIRE(Code(r, req) == grpc::StatusCode::OK);
+
+  auto bad = req;
+  bad.mutable_origin()->mutable_location()->set_lat(std::nan(""));
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_destination()->mutable_location()->set_lng(181);
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.clear_origin();
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.set_departure_time(std::nan(""));
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_vehicle()->set_battery_kwh(0);
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_vehicle()->set_battery_kwh(-5);
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_vehicle()->clear_battery_kwh();
+  CHECK(Code(r, bad) == invalid);  // neither battery nor preset
+  bad = req;
+  bad.mutable_vehicle()->set_initial_soc(1.5);
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_vehicle()->set_reserve_soc(-0.1);
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_vehicle()->set_initial_soc(std::nan(""));
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.set_strategy(static_cast<pb::Strategy>(99));
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_vehicle()->set_protocol(static_cast<pb::ChargingProtocol>(7));
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_vehicle()->mutable_energy()->set_drag_divisor(-1);
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_station_filter()->set_min_power_kw(std::nan(""));
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.set_max_snap_distance_m(-1);
+  CHECK(Code(r, bad) == invalid);
+  bad = req;
+  bad.mutable_origin()->set_station("station/3");
+  CHECK(Code(r, bad) == invalid);
+
+  std::string message;
+  bad = req;
+  bad.mutable_origin()->set_station("stations/999999");
+  CHECK(Code(r, bad, &message) == grpc::StatusCode::NOT_FOUND);
+  CHECK_THAT(message, Catch::Contains("stations/999999"));
+  bad = req;
+  bad.mutable_destination()->set_node(10'000'000);
+  CHECK(Code(r, bad) == grpc::StatusCode::NOT_FOUND);
+  bad = req;
+  bad.mutable_station_filter()->add_exclude_stations("stations/999999");
+  CHECK(Code(r, bad) == grpc::StatusCode::NOT_FOUND);
+  bad = req;
+  bad.mutable_vehicle()->set_preset("no-such-car");
+  CHECK(Code(r, bad) == grpc::StatusCode::NOT_FOUND);
+  bad = req;
+  SetPoint({40.0, 0.0}, bad.mutable_origin());  // Spain: far off the German network
+  CHECK(Code(r, bad, &message) == grpc::StatusCode::NOT_FOUND);
+  CHECK_THAT(message, Catch::Contains("5.0 km"));
+  bad = req;
+  SetPoint({53.6, 10.5}, bad.mutable_origin());
+  bad.set_max_snap_distance_m(10);  // 10 m from a node is rare, so this one is too far
+  CHECK(Code(r, bad, &message) == grpc::StatusCode::NOT_FOUND);
+  CHECK_THAT(message, Catch::Contains("0.0 km"));
+
+  // No station may be used and the car cannot drive the distance on one charge.
+  bad = req;
+  bad.mutable_station_filter()->set_min_power_kw(100'000);
+  CHECK(Code(r, bad, &message) == grpc::StatusCode::FAILED_PRECONDITION);
+  CHECK_THAT(message, Catch::Contains("unreachable"));
+
+  // The CSDB is asked only when stops are needed; without an address (and fallback) it is refused.
+  bad = req;
+  bad.mutable_csdb()->set_enabled(true);
+  CHECK(Code(r, bad) == invalid);
+
+  pb::ComputeParetoRoutesRequest p;
+  SetPoint(kHamburg, p.mutable_origin());
+  SetPoint(kMunich, p.mutable_destination());
+  REQUIRE(ParetoCode(r, p) == grpc::StatusCode::OK);
+  auto bp = p;
+  bp.set_epsilon(-1);
+  CHECK(ParetoCode(r, bp) == invalid);
+  bp = p;
+  bp.set_energy_budget_kwh(std::nan(""));
+  CHECK(ParetoCode(r, bp) == invalid);
+  bp = p;
+  bp.mutable_origin()->mutable_location()->set_lat(-91);
+  CHECK(ParetoCode(r, bp) == invalid);
+  bp = p;
+  bp.mutable_destination()->set_station("stations/123456");
+  CHECK(ParetoCode(r, bp) == grpc::StatusCode::NOT_FOUND);
+  bp = p;
+  bp.clear_destination();
+  CHECK(ParetoCode(r, bp) == invalid);
+
+  // The server still answers after all of that.
+  CHECK(Code(r, req) == grpc::StatusCode::OK);
+}
+
+// A unary call by method name with hand-encoded bytes (for services whose stubs are not shipped).
+grpc::Status RawUnary(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
+                      const std::string& request, std::string* response) {
+  grpc::GenericStub generic(channel);
+  grpc::CompletionQueue cq;
+  auto ctx = Ctx();
+  grpc::Slice slice(request);
+  grpc::ByteBuffer req_buf(&slice, 1), resp_buf;
+  auto call = generic.PrepareUnaryCall(ctx.get(), method, req_buf, &cq);
+  call->StartCall();
+  grpc::Status status;
+  call->Finish(&resp_buf, &status, reinterpret_cast<void*>(1));
+  void* tag = nullptr;
+  bool ok = false;
+  REQUIRE(cq.Next(&tag, &ok));
+  std::vector<grpc::Slice> slices;
+  if (status.ok()) {
+    (void)resp_buf.Dump(&slices);
+    for (const auto& s : slices) response->append(reinterpret_cast<const char*>(s.begin()), s.size());
+  }
+  cq.Shutdown();
+  while (cq.Next(&tag, &ok)) {
+  }
+  return status;
+}
+
+TEST_CASE("Health is SERVING and reflection lists the Router", "[router_server]") {
+  EVR_REQUIRE_DATASET(path, "heidelberg");
+  Router r(path);
+  // grpc.health.v1.HealthCheckRequest{service}: field 1, length-delimited; answer status = 1.
+  const std::string service = "evr.router.v1.Router";
+  std::string response;
+  REQUIRE(RawUnary(r.channel, "/grpc.health.v1.Health/Check",
+                   std::string("\x0a", 1) + static_cast<char>(service.size()) + service, &response)
+              .ok());
+  CHECK(response == std::string("\x08\x01", 2));
+
+  // grpc.reflection.v1alpha ServerReflectionRequest{list_services = ""} (field 7) on the stream.
+  grpc::GenericStub generic(r.channel);
+  grpc::CompletionQueue cq;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto call = generic.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  void* tag = nullptr;
+  bool ok = false;
+  const auto step = [&](intptr_t expected) {
+    REQUIRE(cq.Next(&tag, &ok));
+    REQUIRE(reinterpret_cast<intptr_t>(tag) == expected);
+    return ok;
+  };
+  call->StartCall(reinterpret_cast<void*>(1));
+  REQUIRE(step(1));
+  grpc::Slice slice(std::string("\x3a\x00", 2));
+  grpc::ByteBuffer request(&slice, 1);
+  call->Write(request, reinterpret_cast<void*>(2));
+  REQUIRE(step(2));
+  grpc::ByteBuffer answer;
+  call->Read(&answer, reinterpret_cast<void*>(3));
+  REQUIRE(step(3));
+  call->WritesDone(reinterpret_cast<void*>(4));
+  REQUIRE(step(4));
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(5));
+  step(5);
+  CHECK(status.ok());
+  cq.Shutdown();
+  while (cq.Next(&tag, &ok)) {
+  }
+  std::vector<grpc::Slice> slices;
+  REQUIRE(answer.Dump(&slices).ok());
+  std::string bytes;
+  for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  google::protobuf::UnknownFieldSet top;
+  REQUIRE(top.ParseFromString(bytes));
+  std::vector<std::string> services;
+  for (int i = 0; i < top.field_count(); ++i) {
+    if (top.field(i).number() != 6) continue;
+    google::protobuf::UnknownFieldSet list;
+    REQUIRE(list.ParseFromString(top.field(i).length_delimited()));
+    for (int j = 0; j < list.field_count(); ++j) {
+      google::protobuf::UnknownFieldSet entry;
+      REQUIRE(entry.ParseFromString(list.field(j).length_delimited()));
+      services.push_back(entry.field(0).length_delimited());
+    }
+  }
+  CHECK(std::find(services.begin(), services.end(), "evr.router.v1.Router") != services.end());
+  CHECK(std::find(services.begin(), services.end(), "grpc.health.v1.Health") != services.end());
+
+  // After Shutdown the port no longer answers.
+  r.server->Shutdown(std::chrono::milliseconds(100));
+  pb::DatasetInfo info;
+  CHECK(r.stub->GetDatasetInfo(Ctx(2000).get(), pb::GetDatasetInfoRequest(), &info).error_code() ==
+        grpc::StatusCode::UNAVAILABLE);
+}
+
+TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Csdb csdb(path);
+  Router r(path, csdb.address, /*threads=*/1);
+  // With waits from the CSDB a Germany plan makes hundreds of EstimateWaits calls: long enough.
+  pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 20, pb::STRATEGY_ECONOMIC);
+  req.mutable_csdb()->set_enabled(true);
+  req.mutable_csdb()->set_now(kDepart);
+  const uint64_t before = r.server->service().interrupted_searches();
+  pb::PlanChargingRouteResponse resp;
+  grpc::Status s = r.stub->PlanChargingRoute(Ctx(1).get(), req, &resp);
+  CHECK(s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
+  s = r.stub->PlanChargingRoute(Ctx(5).get(), req, &resp);
+  CHECK(s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
+
+  // A client that gives up: the server's search sees the cancellation.
+  {
+    grpc::ClientContext ctx;
+    std::thread canceller([&ctx] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      ctx.TryCancel();
+    });
+    s = r.stub->PlanChargingRoute(&ctx, req, &resp);
+    canceller.join();
+    CHECK(s.error_code() == grpc::StatusCode::CANCELLED);
+  }
+  // The one worker is free again and answers in full; the stopped searches were counted (the
+  // server sees the deadline or the cancellation before or during the search).
+  resp.Clear();
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  CHECK(resp.stats().csdb_calls() > 10);
+  for (int i = 0; i < 100 && r.server->service().interrupted_searches() < before + 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  CHECK(r.server->service().interrupted_searches() >= before + 2);
+}
+
+TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAILABLE or a flagged fallback",
+          "[router_server]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Csdb csdb(path);
+  Router r(path, csdb.address);
+  pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
+  req.mutable_csdb()->set_enabled(true);
+  req.mutable_csdb()->set_now(kDepart);
+  pb::PlanChargingRouteResponse free_plan;
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &free_plan).ok());
+  REQUIRE(free_plan.stops_size() > 0);
+  CHECK(free_plan.totals().waiting_s() == 0);
+  CHECK(free_plan.stats().csdb_calls() >= 1);
+  CHECK(free_plan.stats().csdb_calls() <= free_plan.stats().oracle_batches());
+  CHECK_FALSE(free_plan.waits_fallback());
+
+  // Fill every charge point of the plan's first stop for hours around the planned arrival.
+  const pb::Stop& first = free_plan.stops(0);
+  cpb::AnnounceStopsRequest announce;
+  announce.set_vehicle("others");
+  announce.set_trip("queue");
+  announce.set_now(kDepart);
+  for (uint32_t i = 0; i < first.charge_points() * 6; ++i) {
+    cpb::PlannedStop* stop = announce.add_stops();
+    stop->set_index(i);
+    stop->set_station(first.station());
+    stop->set_arrival_time(first.arrival_time() - 600);
+    stop->set_charging_duration(3600);
+  }
+  cpb::AnnounceStopsResponse announced;
+  REQUIRE(csdb.stub->AnnounceStops(Ctx().get(), announce, &announced).ok());
+
+  pb::PlanChargingRouteResponse busy_plan;
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &busy_plan).ok());
+  bool waits_there = false, avoided = true;
+  for (const pb::Stop& s : busy_plan.stops()) {
+    if (s.station() == first.station()) {
+      avoided = false;
+      waits_there = s.expected_wait_s() > 0;
+    }
+  }
+  CHECK((waits_there || avoided));
+  CHECK(busy_plan.totals().total_s() > free_plan.totals().total_s());
+  // Asked through the server's default CSDB or an explicit address: the same answer.
+  req.mutable_csdb()->set_address(csdb.address);
+  pb::PlanChargingRouteResponse explicit_plan;
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &explicit_plan).ok());
+  CHECK(explicit_plan.totals().total_s() == busy_plan.totals().total_s());
+
+  // An unknown scenario is the request's mistake.
+  req.mutable_csdb()->set_scenario("scenarios/nope");
+  CHECK(Code(r, req) == grpc::StatusCode::NOT_FOUND);
+  req.mutable_csdb()->clear_scenario();
+
+  // A CSDB that is not there.
+  req.mutable_csdb()->set_address("127.0.0.1:1");
+  std::string message;
+  CHECK(Code(r, req, &message) == grpc::StatusCode::UNAVAILABLE);
+  CHECK_THAT(message, Catch::Contains("CSDB"));
+  req.mutable_csdb()->set_fallback_to_zero_waits(true);
+  pb::PlanChargingRouteResponse fallback;
+  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &fallback).ok());
+  CHECK(fallback.waits_fallback());
+  CHECK(fallback.totals().total_s() == Approx(free_plan.totals().total_s()));
+  CHECK(fallback.totals().waiting_s() == 0);
+}
+
+TEST_CASE("16 concurrent clients get the answers of sequential calls", "[router_server]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Router r(path, "", 4);
+  const RoadNetworkView& n = r.data().network;
+  const std::vector<uint32_t> nodes = RoadNodes(n, 16, 11);
+  const auto plan_req = [&](size_t i) {
+    pb::PlanChargingRouteRequest req;
+    req.mutable_origin()->set_node(nodes[i]);
+    req.mutable_destination()->set_node(nodes[(i + 7) % nodes.size()]);
+    req.set_departure_time(kDepart);
+    req.mutable_vehicle()->set_battery_kwh(25 + static_cast<double>(i));
+    req.set_strategy(static_cast<pb::Strategy>(1 + i % 6));
+    return req;
+  };
+  const auto pareto_req = [&](size_t i) {
+    pb::ComputeParetoRoutesRequest req;
+    req.mutable_origin()->set_node(nodes[i]);
+    req.mutable_destination()->set_node(nodes[(i + 3) % nodes.size()]);
+    req.mutable_geometry()->set_polyline(true);
+    return req;
+  };
+  // The answers without their timings.
+  const auto plan_key = [&](size_t i, std::string* key) {
+    pb::PlanChargingRouteResponse resp;
+    const grpc::Status s = r.stub->PlanChargingRoute(Ctx().get(), plan_req(i), &resp);
+    resp.mutable_stats()->clear_search_ms();
+    *key = std::to_string(static_cast<int>(s.error_code())) + resp.SerializeAsString();
+  };
+  const auto pareto_key = [&](size_t i, std::string* key) {
+    pb::ComputeParetoRoutesResponse resp;
+    const grpc::Status s = r.stub->ComputeParetoRoutes(Ctx().get(), pareto_req(i), &resp);
+    resp.mutable_stats()->clear_search_ms();
+    *key = std::to_string(static_cast<int>(s.error_code())) + resp.SerializeAsString();
+  };
+  std::vector<std::string> want_plan(16), want_pareto(16);
+  for (size_t i = 0; i < 16; ++i) {
+    plan_key(i, &want_plan[i]);
+    pareto_key(i, &want_pareto[i]);
+    CHECK(want_plan[i].rfind("0", 0) == 0);
+  }
+  std::vector<std::string> got_plan(16 * 3), got_pareto(16 * 3);
+  std::vector<std::thread> clients;
+  for (size_t t = 0; t < 16; ++t) {
+    clients.emplace_back([&, t] {
+      for (size_t k = 0; k < 3; ++k) {
+        const size_t i = (t + k * 5) % 16;
+        plan_key(i, &got_plan[t * 3 + k]);
+        pareto_key(i, &got_pareto[t * 3 + k]);
+      }
+    });
+  }
+  for (std::thread& c : clients) c.join();
+  for (size_t t = 0; t < 16; ++t) {
+    for (size_t k = 0; k < 3; ++k) {
+      const size_t i = (t + k * 5) % 16;
+      CHECK(got_plan[t * 3 + k] == want_plan[i]);
+      CHECK(got_pareto[t * 3 + k] == want_pareto[i]);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace evr::server

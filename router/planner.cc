@@ -285,20 +285,20 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   };
 
   struct Candidate {
-    uint32_t to;
+    uint32_t from, to;
     ParetoRoute route;
-    double soc_out, charge_s, arrival_s, soc_at_next;
+    double g_ready, soc_out, charge_s, arrival_s, soc_at_next;
+    bool estimate;
   };
   std::vector<Candidate> candidates;
   std::vector<WaitQuery> queries;
   std::vector<double> waits;
   using Edges = std::vector<std::pair<uint32_t, std::vector<ParetoRoute>>>;
 
-  // Weighs every route of every edge (one oracle batch) and keeps, per head, the best. Exact
-  // edges update the head's label; estimates only go on the open list.
-  const auto evaluate = [&](const Expansion& e, Edges& edges, bool estimate) {
-    candidates.clear();
-    queries.clear();
+  // Weighs every route of every edge of one expansion; `flush` then asks the oracle once for all
+  // that were collected and keeps, per head, the best. Exact edges update the head's label;
+  // estimates only go on the open list.
+  const auto collect = [&](const Expansion& e, Edges& edges, bool estimate) {
     for (auto& [w, routes] : edges) {
       if (routes.empty()) continue;
       if (request.strategy == Strategy::kFastest) routes.resize(1);
@@ -333,10 +333,13 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
         const double charge_s = e.at_station ? model->SecondsToCharge(e.soc_in, target, e.station_kw) : 0;
         if (!std::isfinite(charge_s)) continue;
         const double arrival = e.ready_s + charge_s + Seconds(r.cost.time_ms);
-        candidates.push_back({w, std::move(r), target, charge_s, arrival, target - used});
+        candidates.push_back({e.u, w, std::move(r), e.ready_s - request.departure_s, target, charge_s, arrival,
+                              target - used, estimate});
         if (next_is_station) queries.push_back({w, arrival});
       }
     }
+  };
+  const auto flush = [&]() {
     waits.assign(queries.size(), 0);
     if (!queries.empty()) {
       oracle.ExpectedWait(queries, waits);
@@ -344,31 +347,36 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       ctx.stats.oracle_queries += queries.size();
     }
     size_t q = 0;
-    const double g_ready = e.ready_s - request.departure_s;
     for (Candidate& c : candidates) {
       const bool next_is_station = c.to < ctx.station_count;
       const double wait = next_is_station ? std::max(0.0, waits[q++]) : 0;
       const double placeholder =
           next_is_station ? model->SecondsToFull(c.soc_at_next, data_.network.station_max_kw[c.to]) : 0;
-      const double g = g_ready + c.charge_s + Seconds(c.route.cost.time_ms) + wait +
+      const double g = c.g_ready + c.charge_s + Seconds(c.route.cost.time_ms) + wait +
                        (std::isfinite(placeholder) ? placeholder : 0);
       Context::Label& lw = ctx.labels[c.to];
       if (lw.settled || g >= lw.g) continue;
-      if (estimate) {
-        open.push({g + ctx.heuristic_s[c.to], c.to, e.u});
+      if (c.estimate) {
+        open.push({g + ctx.heuristic_s[c.to], c.to, c.from});
         continue;
       }
       lw.g = g;
       lw.arrival_s = c.arrival_s;
       lw.wait_s = wait;
       lw.soc_in = c.soc_at_next;
-      lw.parent = e.u;
+      lw.parent = c.from;
       lw.route = std::move(c.route);
       lw.parent_soc_out = c.soc_out;
       lw.parent_charge_s = c.charge_s;
       open.push({g + ctx.heuristic_s[c.to], c.to, kNone});
     }
+    candidates.clear();
+    queries.clear();
   };
+  // A remote oracle pays per call: evaluate that many lazy edges from the top of the open list
+  // with one call. Evaluating an edge early never settles a label too soon, since every exact
+  // entry it adds has a key no smaller than its estimate's, which was on top.
+  const size_t lazy_batch = std::max<size_t>(1, oracle.PreferredBatch());
 
   Edges edges;
   const std::vector<bool> no_targets(node_count, false);
@@ -382,13 +390,26 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     Context::Label& lu = ctx.labels[u];
     if (lu.settled) continue;
     if (lazy_parent != kNone) {
-      // A lazy estimate reached the top: evaluate its edge exactly and re-insert.
-      const Expansion e = expansion(lazy_parent);
-      edges.clear();
-      edges.emplace_back(u, EdgeRoutes(ctx, lazy_parent, u, e.budget, false));
-      if (!ctx.interrupted.ok()) return ctx.interrupted;
-      ++ctx.stats.exact_evaluations;
-      evaluate(e, edges, false);
+      // A lazy estimate reached the top: evaluate its edge exactly and re-insert, together with
+      // the lazy estimates right below it (up to lazy_batch).
+      uint32_t head = u, parent = lazy_parent;
+      for (size_t taken = 0;;) {
+        const Expansion e = expansion(parent);
+        edges.clear();
+        edges.emplace_back(head, EdgeRoutes(ctx, parent, head, e.budget, false));
+        if (!ctx.interrupted.ok()) return ctx.interrupted;
+        ++ctx.stats.exact_evaluations;
+        collect(e, edges, false);
+        if (++taken >= lazy_batch) break;
+        while (!open.empty() && std::get<2>(open.top()) != kNone && ctx.labels[std::get<1>(open.top())].settled) {
+          open.pop();
+        }
+        if (open.empty() || std::get<2>(open.top()) == kNone) break;
+        head = std::get<1>(open.top());
+        parent = std::get<2>(open.top());
+        open.pop();
+      }
+      flush();
       continue;
     }
     if (key > lu.g + ctx.heuristic_s[u]) continue;
@@ -474,7 +495,8 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       }
     }
     if (!ctx.interrupted.ok()) return ctx.interrupted;
-    evaluate(e, edges, request.lazy);
+    collect(e, edges, request.lazy);
+    flush();
   }
 
   plan.stats = ctx.stats;

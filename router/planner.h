@@ -1,6 +1,7 @@
 #ifndef EVROUTE_ROUTER_PLANNER_H_
 #define EVROUTE_ROUTER_PLANNER_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -33,6 +34,9 @@ class WaitingOracle {
   virtual ~WaitingOracle() = default;
   // Writes one waiting time in seconds (>= 0) per query into `wait_s` (same size as `queries`).
   virtual void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const = 0;
+  // How many lazy edges the planner should evaluate per call. A remote oracle pays a round trip
+  // per call, so fewer, larger batches win even though some evaluated edges turn out unneeded.
+  virtual size_t PreferredBatch() const { return 1; }
 };
 
 // No queues anywhere: for planning without a station database.

@@ -38,6 +38,9 @@ class CsdbOracle final : public WaitingOracle {
   CsdbOracle(evr::csdb::v1::Csdb::StubInterface* stub, Options options);
 
   void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override;
+  // A call costs a loopback round trip (~0.1-0.3 ms) against ~10 us for an exact edge evaluation.
+  size_t PreferredBatch() const override { return kPreferredBatch; }
+  static constexpr size_t kPreferredBatch = 64;
 
   // The first error (prefixed with what failed); ok while every call succeeded.
   absl::Status failed() const;

@@ -443,6 +443,81 @@ TEST_CASE("Planner: lazy evaluation finds plans as good as the eager one", "[pla
   CHECK(fewer > 0);
 }
 
+// An oracle that asks for batches of lazy edges, as a remote one does; it counts its calls.
+template <typename Base>
+class Batching final : public WaitingOracle {
+ public:
+  explicit Batching(size_t batch) : batch_(batch) {}
+  void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override {
+    ++calls_;
+    base_.ExpectedWait(queries, wait_s);
+  }
+  size_t PreferredBatch() const override { return batch_; }
+  uint64_t calls() const { return calls_; }
+
+ private:
+  Base base_;
+  size_t batch_;
+  mutable uint64_t calls_ = 0;
+};
+
+TEST_CASE("Planner: batched lazy evaluation keeps plans optimal and feasible with fewer oracle calls", "[planner]") {
+  int compared = 0, fewer_calls = 0, more_evaluations = 0;
+  uint64_t calls_one = 0, calls_many = 0;
+  for (uint32_t seed = 21; seed <= 23; ++seed) {
+    const RoadNetwork network = testing::RandomNetwork(seed, 10, 10);
+    auto f = Prepare(network, Caps(), "batch" + std::to_string(seed));
+    Planner planner(f->data);
+    ParetoRouter router(f->data);
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<uint32_t> node(0, f->data.network.node_count() - 1);
+    std::uniform_real_distribution<double> battery(0.4, 2.0);
+    for (int i = 0; i < 30; ++i) {
+      PlanRequest req;
+      req.origin = node(rng);
+      req.destination = node(rng);
+      req.departure_s = 1800.0 * i;
+      req.vehicle = GenericVehicle(battery(rng));
+      for (Strategy s : kStrategies) {
+        req.strategy = s;
+        INFO("seed " << seed << " trip " << i << " " << StrategyName(s));
+        // Without waits the batched search must reach the eager (exact) optimum.
+        req.lazy = false;
+        const absl::StatusOr<Plan> eager = planner.PlanTrip(req, ZeroOracle());
+        req.lazy = true;
+        const Batching<ZeroOracle> zero16(16);
+        const absl::StatusOr<Plan> batched = planner.PlanTrip(req, zero16);
+        REQUIRE(eager.ok());
+        REQUIRE(batched.ok());
+        REQUIRE(batched->status == eager->status);
+        if (eager->status != PlanStatus::kOk) continue;
+        CHECK(batched->total_s == Approx(eager->total_s).epsilon(1e-9).margin(1e-6));
+        ++compared;
+        // With waits: still feasible, and no more oracle calls than one edge per call.
+        const Batching<HashOracle> one(1), many(16);
+        const absl::StatusOr<Plan> p1 = planner.PlanTrip(req, one);
+        const absl::StatusOr<Plan> p16 = planner.PlanTrip(req, many);
+        REQUIRE(p1.ok());
+        REQUIRE(p16.ok());
+        REQUIRE(p16->status == PlanStatus::kOk);
+        CHECK(many.calls() == p16->stats.oracle_batches);
+        // Not per plan: with waits the estimates are no lower bounds, so a batched search may
+        // take another path and, rarely, one call more.
+        calls_one += one.calls();
+        calls_many += many.calls();
+        fewer_calls += many.calls() < one.calls() ? 1 : 0;
+        CheckFeasible(f->data, router, req, many, *p16);
+        more_evaluations += p16->stats.exact_evaluations > p1->stats.exact_evaluations ? 1 : 0;
+      }
+    }
+  }
+  CHECK(compared > 100);
+  CHECK(fewer_calls > 20);
+  CHECK(more_evaluations > 0);
+  WARN("oracle calls: " << calls_one << " one edge per call, " << calls_many << " 16 per call");
+  CHECK(calls_many < calls_one);
+}
+
 TEST_CASE("Planner: 300-500 km trips on the Germany skeleton are feasible for each strategy", "[planner][real]") {
   EVR_REQUIRE_DATA_FILE(roads, "roads/de-etisplus-impact-graph.graphml");
   (void)roads;

@@ -5,6 +5,7 @@
 // types, so that the simulation core can be tested against hand-made fakes and run against the
 // gRPC servers (fleet_grpc.h) without knowing about protobuf.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -169,7 +170,14 @@ class LatencyRecorder {
     uint64_t calls = 0;
     uint64_t errors = 0;
     double p50_ms = 0, p90_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0;
+    // Calls per latency bucket: histogram[i] counts kHistogramUpperMs[i - 1] < ms <= kHistogramUpperMs[i]
+    // (the last bucket is open-ended).
+    std::vector<uint64_t> histogram;
   };
+  // Bucket upper bounds in ms, 1-2-5 steps: fine enough to see a loopback call (0.1-1 ms) apart
+  // from a plan (1-100 ms) and a stall (seconds).
+  static constexpr std::array<double, 15> kHistogramUpperMs = {0.1, 0.2, 0.5, 1,   2,   5,    10,  20,
+                                                               50,  100, 200, 500, 1000, 2000, 5000};
   void Record(const std::string& method, double ms, bool ok);
   uint64_t total_calls() const;
   // Sorted by method name.

@@ -87,6 +87,11 @@ std::vector<LatencyRecorder::Summary> LatencyRecorder::Summaries() const {
     double sum = 0;
     for (double v : sorted) sum += v;
     m.mean_ms = sorted.empty() ? 0 : sum / static_cast<double>(sorted.size());
+    m.histogram.assign(kHistogramUpperMs.size() + 1, 0);
+    for (double v : sorted) {
+      const auto bucket = std::lower_bound(kHistogramUpperMs.begin(), kHistogramUpperMs.end(), v);
+      ++m.histogram[static_cast<size_t>(bucket - kHistogramUpperMs.begin())];
+    }
     out.push_back(m);
   }
   return out;

@@ -148,6 +148,15 @@ absl::Status WriteOutputs(const std::string& dir, const RunInfo& info, const Sim
                        m.p99_ms, m.max_ms, m.mean_ms);
   }
   if (absl::Status s = WriteFile(d / "rpc_latency.csv", rpc); !s.ok()) return s;
+  std::string histogram = "method,le_ms,calls\n";
+  for (const LatencyRecorder::Summary& m : latency) {
+    for (size_t i = 0; i < m.histogram.size(); ++i) {
+      const bool last = i == LatencyRecorder::kHistogramUpperMs.size();
+      histogram += last ? fmt::format("{},inf,{}\n", m.method, m.histogram[i])
+                        : fmt::format("{},{},{}\n", m.method, LatencyRecorder::kHistogramUpperMs[i], m.histogram[i]);
+    }
+  }
+  if (absl::Status s = WriteFile(d / "rpc_latency_histogram.csv", histogram); !s.ok()) return s;
 
   const Tally t = Count(result);
   const double n = static_cast<double>(result.vehicles.size());

@@ -486,3 +486,29 @@ TEST_CASE("fleet: trips follow the drawing rules") {
 
 }  // namespace
 }  // namespace evr::fleet
+
+namespace evr::fleet {
+namespace {
+
+TEST_CASE("LatencyRecorder: nearest-rank percentiles and histogram buckets", "[fleet]") {
+  LatencyRecorder r;
+  // 0.05 and 0.1 fall in the first bucket (<= 0.1), 0.15 in (0.1, 0.2], 7 in (5, 10], 9000 in the open one.
+  for (double ms : {0.05, 0.1, 0.15, 7.0, 9000.0}) r.Record("m", ms, ms < 100);
+  const std::vector<LatencyRecorder::Summary> s = r.Summaries();
+  REQUIRE(s.size() == 1);
+  CHECK(s[0].calls == 5);
+  CHECK(s[0].errors == 1);
+  CHECK(s[0].p50_ms == 0.15);
+  CHECK(s[0].max_ms == 9000.0);
+  REQUIRE(s[0].histogram.size() == LatencyRecorder::kHistogramUpperMs.size() + 1);
+  CHECK(s[0].histogram[0] == 2);
+  CHECK(s[0].histogram[1] == 1);
+  CHECK(s[0].histogram[6] == 1);
+  CHECK(s[0].histogram.back() == 1);
+  uint64_t sum = 0;
+  for (uint64_t c : s[0].histogram) sum += c;
+  CHECK(sum == 5);
+}
+
+}  // namespace
+}  // namespace evr::fleet

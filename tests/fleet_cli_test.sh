@@ -29,7 +29,7 @@ router=127.0.0.1:$(cat "$work/router.port")
 args=(--router "$router" --csdb "$csdb" --vehicles 120 --penetration 60% --battery-min 4 --battery-max 6
       --dataset "$dataset" --no-progress --seed 3)
 check "day" 0 "ok / unreachable / failed \| [1-9][0-9]* / [0-9]+ / 0 " -- "$fleet" "${args[@]}" --out "$work/day1"
-for f in vehicles.csv stations_hourly.csv statistics.csv rpc_latency.csv summary.json summary.md; do
+for f in vehicles.csv stations_hourly.csv statistics.csv rpc_latency.csv rpc_latency_histogram.csv summary.json summary.md; do
   [[ -s $work/day1/$f ]] || fail "day1/$f missing"
 done
 check "vehicles.csv header" 0 "^vehicle,level,battery_kwh,origin_node,destination_node,distance_km,departure_time,arrival_time,stops,replans,driving_s,waiting_s,charging_s,total_s,status" -- head -1 "$work/day1/vehicles.csv"
@@ -41,6 +41,9 @@ check "some charged" 0 "." -- awk -F, 'NR > 1 && $9 > 0' "$work/day1/vehicles.cs
 check "times add up" 0 "^0$" -- awk -F, 'NR > 1 && $15 == "ok" { d = $11 + $12 + $13 - $14; if (d > 0.01 || d < -0.01) bad++ } END { print bad + 0 }' "$work/day1/vehicles.csv"
 check "levels split" 0 "^24 24 24 48$" -- awk -F, 'NR > 1 { n[$2]++ } END { print n[1], n[2], n[3], n[0] }' "$work/day1/vehicles.csv"
 check "latency rows" 0 "router.PlanChargingRoute,[0-9]+,0," -- cat "$work/day1/rpc_latency.csv"
+# The histogram's buckets add up to the calls of each method.
+check "histogram adds up" 0 "^ok$" -- awk -F, 'FNR == 1 { next } FILENAME ~ /histogram/ { h[$1] += $3; next } { c[$1] = $2 }
+  END { for (m in c) if (h[m] != c[m]) { print "bad", m; exit } print "ok" }' "$work/day1/rpc_latency_histogram.csv" "$work/day1/rpc_latency.csv"
 check "statistics rows" 0 "^0,0,0," -- cat "$work/day1/statistics.csv"
 
 # The same seed again: the same vehicles (the scenario is reset at the start).

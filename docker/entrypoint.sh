@@ -1,0 +1,50 @@
+#!/bin/sh
+# Entrypoint of the evroute images, run under tini (PID 1), which forwards SIGTERM to the server
+# and reaps children. Turns EVR_* environment variables into the servers' flags (docs/containers.md
+# lists them). Flags given after the image name come later on the command line, and the servers
+# keep the last value of a flag, so a flag beats the environment. Any other command (evr-prepare,
+# evr-fleet, evr-query, csdb-call, evr-health, sh) runs as given.
+set -eu
+
+cmd=${1:-}
+[ $# -gt 0 ] && shift
+
+# has_flag FLAG ARGS...: whether FLAG is among ARGS.
+has_flag() {
+  flag=$1
+  shift
+  for a in "$@"; do [ "$a" = "$flag" ] && return 0; done
+  return 1
+}
+
+case $cmd in
+  router-server)
+    set -- --listen "${EVR_LISTEN:-0.0.0.0:50051}" --dataset "${EVR_DATASET:-/data/dataset.evr}" \
+      ${EVR_CSDB:+--csdb "$EVR_CSDB"} ${EVR_THREADS:+--threads "$EVR_THREADS"} \
+      ${EVR_DRAIN_S:+--drain-s "$EVR_DRAIN_S"} ${EVR_LOG_LEVEL:+--log-level "$EVR_LOG_LEVEL"} "$@"
+    ;;
+  csdb-server)
+    # csdb-server wants exactly one station source: the data set's stations unless EVR_STATIONS
+    # or a --stations/--dataset flag names one.
+    source=""
+    if has_flag --stations "$@" || has_flag --dataset "$@"; then :
+    elif [ -n "${EVR_STATIONS:-}" ]; then source="--stations $EVR_STATIONS"
+    else source="--dataset ${EVR_DATASET:-/data/dataset.evr}"; fi
+    # $source is split on purpose (flag and path; the paths have no blanks).
+    # shellcheck disable=SC2086
+    set -- --listen "${EVR_LISTEN:-0.0.0.0:50052}" --store "${EVR_STORE:-/var/lib/evroute/csdb.db}" \
+      $source ${EVR_STATION_TYPE:+--station-type "$EVR_STATION_TYPE"} ${EVR_TOKEN:+--token "$EVR_TOKEN"} \
+      ${EVR_SYNC:+--sync "$EVR_SYNC"} ${EVR_DRAIN_S:+--drain-s "$EVR_DRAIN_S"} \
+      ${EVR_LOG_LEVEL:+--log-level "$EVR_LOG_LEVEL"} "$@"
+    ;;
+  evr-fleet)
+    # The fleet writes to the CSDB, so it needs the CSDB's token when the CSDB has one.
+    set -- ${EVR_TOKEN:+--token "$EVR_TOKEN"} "$@"
+    ;;
+  "")
+    echo "evr-entrypoint: no command (router-server, csdb-server, evr-prepare, evr-fleet, evr-query, csdb-call, evr-health)" >&2
+    exit 2
+    ;;
+esac
+
+exec "$cmd" "$@"

@@ -238,6 +238,25 @@ absl::Status Database::EstimateWaits(absl::string_view scenario, std::span<const
   return absl::OkStatus();
 }
 
+absl::Status Database::EstimateWaitProfiles(absl::string_view scenario, std::span<const StationId> stations,
+                                            bool use_statistics, TimeMs now, TimeMs until,
+                                            std::vector<WaitProfile>* out) const {
+  if (stations.size() > options_.max_batch) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(stations.size(), " stations in one call; at most ", options_.max_batch, " are accepted"));
+  }
+  for (size_t i = 0; i < stations.size(); ++i) {
+    if (absl::Status s = CheckStation(stations[i].value()); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat("stations[", i, "]: ", s.message()));
+    }
+  }
+  if (absl::Status s = CheckArrival(until, now, "until"); !s.ok()) return s;
+  absl::StatusOr<std::shared_ptr<Scenario>> s = Find(scenario);
+  if (!s.ok()) return s.status();
+  (*s)->EstimateWaitProfiles(stations, use_statistics, now, until, out);
+  return absl::OkStatus();
+}
+
 absl::StatusOr<Scenario::StationView> Database::ViewStation(absl::string_view scenario, uint32_t station,
                                                             std::optional<TimeMs> now) const {
   if (absl::Status s = CheckStation(station); !s.ok()) return s;

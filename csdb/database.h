@@ -79,6 +79,13 @@ class Database {
 
   absl::Status EstimateWaits(absl::string_view scenario, std::span<const EstimateQuery> queries, bool use_statistics,
                              std::optional<TimeMs> now, std::vector<Estimate>* out) const;
+  // Wait profiles of `stations` (every station, in id order, when empty) for arrivals up to
+  // `until`, which may be at most options().max_horizon after `now` (use Now() for a call's
+  // optional clock); out[i] belongs to stations[i]. Evaluated with max(t, now) for t, a profile
+  // gives what EstimateWaits answers at this moment.
+  absl::Status EstimateWaitProfiles(absl::string_view scenario, std::span<const StationId> stations,
+                                    bool use_statistics, TimeMs now, TimeMs until,
+                                    std::vector<WaitProfile>* out) const;
   absl::StatusOr<Scenario::StationView> ViewStation(absl::string_view scenario, uint32_t station,
                                                     std::optional<TimeMs> now) const;
   absl::StatusOr<std::vector<std::pair<StopKey, StopSpec>>> VehicleStops(absl::string_view scenario,

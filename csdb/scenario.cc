@@ -113,6 +113,54 @@ void Scenario::EstimateWaits(std::span<const EstimateQuery> queries, bool use_st
   }
 }
 
+WaitProfile Scenario::ProfileLocked(const StationState* st, TimeMs until, bool use_statistics) const {
+  if (st == nullptr) return WaitProfile{};  // nothing known: free at every time, as EstimateLocked
+  const Timeline& line = use_statistics && st->has_stats ? st->with_stats : st->plain;
+  return line.Profile(until);
+}
+
+void Scenario::EstimateWaitProfiles(std::span<const StationId> stations, bool use_statistics, TimeMs now,
+                                    TimeMs until, std::vector<WaitProfile>* out) {
+  const size_t n = stations.empty() ? stations_->size() : stations.size();
+  const auto id = [&](size_t i) { return stations.empty() ? static_cast<uint32_t>(i) : stations[i].value(); };
+  const TimeMs t = std::max(until, now);
+  out->resize(n);
+  const auto fill = [&] {
+    for (size_t i = 0; i < n; ++i) {
+      auto it = state_.find(id(i));
+      (*out)[i] = ProfileLocked(it == state_.end() ? nullptr : it->second.get(), t, use_statistics);
+    }
+  };
+  {
+    std::shared_lock<std::shared_mutex> lock(mu_);
+    bool ready = true;
+    if (stations.empty()) {
+      for (const auto& [s, st] : state_) ready = ready && !NeedsUpdate(*st, t, use_statistics, now);
+    } else {
+      for (StationId s : stations) {
+        auto it = state_.find(s.value());
+        if (it != state_.end() && NeedsUpdate(*it->second, t, use_statistics, now)) {
+          ready = false;
+          break;
+        }
+      }
+    }
+    if (ready) {
+      fill();
+      return;
+    }
+  }
+  std::unique_lock<std::shared_mutex> lock(mu_);
+  if (stations.empty()) {
+    for (auto& [s, st] : state_) Prepare(*st, t, use_statistics, now);
+  } else {
+    for (StationId s : stations) {
+      if (StationState* st = FindState(s); st != nullptr) Prepare(*st, t, use_statistics, now);
+    }
+  }
+  fill();
+}
+
 void Scenario::InsertStop(const StopKey& key, const StopRecord& rec) {
   auto [it, inserted] = stops_.emplace(key, rec);
   StationState& st = State(rec.station);

@@ -99,6 +99,11 @@ class Scenario {
 
   void EstimateWaits(std::span<const EstimateQuery> queries, bool use_statistics, TimeMs now,
                      std::vector<Estimate>* out);
+  // What EstimateWaits would answer for every arrival up to `until` at each of `stations` (all
+  // stations, by id, when empty), prepared as it prepares (stops through now expire, statistical
+  // stops are made up to `until`) and taken under one lock. Arrivals before now count as now.
+  void EstimateWaitProfiles(std::span<const StationId> stations, bool use_statistics, TimeMs now, TimeMs until,
+                            std::vector<WaitProfile>* out);
 
   struct StationView {
     std::vector<TimeMs> busy_until;  // per point
@@ -154,6 +159,7 @@ class Scenario {
   // Expires stops at or before now, extends statistical stops past t: the only changes reads make.
   void Prepare(StationState& st, TimeMs t, bool use_statistics, TimeMs now);
   Estimate EstimateLocked(const StationState* st, TimeMs t, bool use_statistics, TimeMs now) const;
+  WaitProfile ProfileLocked(const StationState* st, TimeMs until, bool use_statistics) const;
   void InsertStop(const StopKey& key, const StopRecord& rec);
   void EraseStop(std::map<StopKey, StopRecord>::iterator it);
   void Publish(StationId station, StationState& st);

@@ -149,6 +149,36 @@ TimeMs Timeline::StartTime(TimeMs t) const {
   return std::max(t, free);
 }
 
+WaitProfile Timeline::Profile(TimeMs until) const {
+  WaitProfile p;
+  if (n_ == 0 || initial_[0] >= kNever) {
+    p.in_service = false;
+    p.initial = kNever;
+    return p;
+  }
+  p.initial = initial_[0];
+  TimeMs last = p.initial;
+  for (size_t k = 0; k < arrival_.size() && arrival_[k] < until; ++k) {
+    const TimeMs a = arrival_[k], m = min_free_[k];
+    if (m <= a || m == last) continue;
+    if (!p.arrivals.empty() && p.arrivals.back() == a) {
+      p.starts.back() = m;  // the earlier stop of the same arrival is never the last before a t
+    } else {
+      p.arrivals.push_back(a);
+      p.starts.push_back(m);
+    }
+    last = m;
+  }
+  return p;
+}
+
+TimeMs WaitProfile::StartTime(TimeMs t) const {
+  if (!in_service) return kNever;
+  const auto it = std::lower_bound(arrivals.begin(), arrivals.end(), t);
+  const TimeMs free = it == arrivals.begin() ? initial : starts[static_cast<size_t>(it - arrivals.begin()) - 1];
+  return std::max(t, free);
+}
+
 TimeMs ReferenceStartTime(std::span<const TimeMs> free_at, std::span<const Timeline::Stop> stops, TimeMs now,
                           TimeMs t) {
   if (free_at.empty()) return kNever;

@@ -10,6 +10,24 @@
 
 namespace evr::csdb {
 
+// The function t -> t_start(t) of one station for every arrival t <= `until`, in a form a client
+// can evaluate without the CSDB: t_start(t) = max(t, v), where v is starts[j] of the last j with
+// arrivals[j] < t, or `initial` when there is none. It holds the breakpoints of the timeline
+// (after stop k the soonest free time is M_k, non-decreasing in k) minus those that change
+// nothing: where M_k <= a_k (the station is free then, and since M is non-decreasing an earlier
+// value gives max(t, v) = t as well), where M_k equals the value before, and where a later stop
+// has the same arrival. So `arrivals` is strictly increasing and `starts` increasing.
+struct WaitProfile {
+  bool in_service = true;  // false: no charge point in service, t_start is kNever at every t
+  TimeMs initial = 0;      // free time before any stop (0: free)
+  std::vector<TimeMs> arrivals;
+  std::vector<TimeMs> starts;
+
+  // t_start(t) as Timeline::StartTime gives it, for t <= the `until` the profile was made for.
+  TimeMs StartTime(TimeMs t) const;
+  bool operator==(const WaitProfile&) const = default;
+};
+
 // One charging station's future, as the paper's estimation defines it, kept ready for queries.
 //
 // Stops (planned or statistical) are processed in arrival order, ties broken by `order`; each goes
@@ -54,6 +72,8 @@ class Timeline {
 
   // t_start for an arrival at t (kNever when no point is in service).
   TimeMs StartTime(TimeMs t) const;
+  // StartTime for every t <= until (the stops with arrival < until), compressed.
+  WaitProfile Profile(TimeMs until) const;
 
  private:
   size_t Position(TimeMs arrival, uint64_t order) const;

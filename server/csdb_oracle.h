@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
@@ -20,36 +21,80 @@
 
 namespace evr::server {
 
-// The planner's waiting-time oracle over a CSDB: each batch the planner asks is one EstimateWaits
-// call (several when it exceeds the CSDB's 10,000 queries per call), under the router call's
-// deadline. One object per plan; nothing is cached across calls, so waits are as fresh as the
-// CSDB's data. After the first failure it answers zeros without calling again and failed() says
-// why; the caller then either fails the plan (UNAVAILABLE) or keeps it as a zero-wait fallback.
+// The planner's waiting-time oracle over a CSDB, under the router call's deadline. One object
+// per plan; nothing is cached across plans, so waits are as fresh as the CSDB's data.
+//
+// On its first question it fetches the wait profiles of every station with one
+// EstimateWaitProfiles call (arrivals from now to `profile_window_s` past the latest time asked,
+// at most 7 days ahead) and from then on answers locally, exactly as EstimateWaits would have
+// answered at the time of that call; a question beyond the window fetches a wider one. A CSDB
+// without EstimateWaitProfiles (UNIMPLEMENTED), profiles larger than the channel accepts
+// (RESOURCE_EXHAUSTED), or `per_batch` make every batch the planner asks one EstimateWaits call
+// instead (several beyond the CSDB's 10,000 queries per call). After the first failure it
+// answers zeros without calling again and failed() says why; the caller then either fails the
+// plan (UNAVAILABLE) or keeps it as a zero-wait fallback.
 class CsdbOracle final : public WaitingOracle {
  public:
   static constexpr size_t kMaxBatch = 10'000;
+  // The CSDB refuses windows reaching further than this after its now.
+  static constexpr double kMaxWindowS = 7 * 24 * 3600.0;
 
   struct Options {
     std::string scenario;
     bool use_statistics = false;
     std::optional<double> now;  // the CSDB's clock; unset: its wall clock
     std::chrono::system_clock::time_point deadline = std::chrono::system_clock::time_point::max();
+    // One EstimateWaits call per batch, as with a CSDB that predates EstimateWaitProfiles.
+    bool per_batch = false;
+    // Profiles reach this far past the latest arrival asked when they are fetched. Longer
+    // windows save calls for long trips but make the CSDB generate (and keep) statistical stops
+    // that far ahead at every station.
+    double profile_window_s = 12 * 3600.0;
   };
   CsdbOracle(evr::csdb::v1::Csdb::StubInterface* stub, Options options);
 
   void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override;
-  // A call costs a loopback round trip (~0.1-0.3 ms) against ~10 us for an exact edge evaluation.
+  // Per batch, a call costs a loopback round trip (~0.1-0.3 ms) against ~10 us for an exact edge
+  // evaluation, so larger batches win. With profiles the answers are local and the batch size
+  // barely matters (Hamburg-Munich: 443 exact evaluations at 64 against 435 at 1, the same
+  // time), and keeping it means the planner asks the same questions either way.
   size_t PreferredBatch() const override { return kPreferredBatch; }
   static constexpr size_t kPreferredBatch = 64;
 
   // The first error (prefixed with what failed); ok while every call succeeded.
   absl::Status failed() const;
+  // RPCs made (EstimateWaitProfiles and EstimateWaits calls).
   uint64_t calls() const { return calls_; }
+  // Whether answers come from profiles (false before the first question and after a fallback to
+  // EstimateWaits).
+  bool using_profiles() const { return mode_ == Mode::kProfiles; }
 
  private:
+  enum class Mode { kUnknown, kProfiles, kBatch };
+  // Wait profiles of every station the CSDB knows, in whole milliseconds (see WaitProfile in
+  // proto/csdb.proto), flat: station s has breakpoints [begin[s], begin[s + 1]).
+  struct Profiles {
+    int64_t now_ms = 0;
+    int64_t until_ms = 0;
+    std::vector<uint32_t> begin;
+    std::vector<int64_t> initial_ms;
+    std::vector<bool> in_service;
+    std::vector<int64_t> arrival_ms;
+    std::vector<int64_t> start_ms;
+    size_t stations() const { return initial_ms.size(); }
+  };
+
+  void Batched(std::span<const WaitQuery> queries, std::span<double> wait_s) const;
+  // Fetches profiles reaching past `latest_s` (seconds; unset: now). Sets mode_: kProfiles, or
+  // kBatch when the CSDB does not know the call; false after a failure.
+  bool Fetch(std::optional<double> latest_s) const;
+  void Fail(absl::StatusCode code, std::string message) const;
+
   evr::csdb::v1::Csdb::StubInterface* stub_;
   Options options_;
   // ExpectedWait is const in the interface; the planner calls it from one thread per plan.
+  mutable Mode mode_ = Mode::kUnknown;
+  mutable Profiles profiles_;
   mutable uint64_t calls_ = 0;
   mutable absl::Status failed_;
   mutable std::atomic<bool> has_failed_{false};
@@ -76,6 +121,7 @@ class CallInterrupt final : public Interrupt {
 class CsdbChannels {
  public:
   static constexpr size_t kMaxChannels = 16;
+  static constexpr int kMaxReceiveBytes = 256 << 20;
   // Never null; the stub stays valid while the caller holds it.
   std::shared_ptr<evr::csdb::v1::Csdb::Stub> Get(const std::string& address);
 

@@ -1,6 +1,7 @@
 #include "server/csdb_service.h"
 
 #include <chrono>
+#include <cmath>
 #include <deque>
 
 #include "absl/strings/match.h"
@@ -13,6 +14,9 @@ namespace {
 
 using csdb::DurationMs;
 using csdb::TimeMs;
+
+// The window of EstimateWaitProfiles when the request names none.
+constexpr DurationMs kDefaultProfileHorizon = 48 * csdb::kMsPerHour;
 
 absl::StatusOr<std::optional<TimeMs>> ParseNow(bool has_now, double now) {
   if (!has_now) return std::optional<TimeMs>();
@@ -362,6 +366,69 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaits(grpc::CallbackServerContext
   }
   resp->mutable_estimates()->Reserve(static_cast<int>(estimates.size()));
   for (const csdb::Estimate& e : estimates) FillEstimate(e, resp->add_estimates());
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* CsdbService::EstimateWaitProfiles(grpc::CallbackServerContext* ctx,
+                                                            const csdbpb::EstimateWaitProfilesRequest* req,
+                                                            csdbpb::EstimateWaitProfilesResponse* resp) {
+  EVR_ADMIT(false);
+  EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
+  EVR_ASSIGN_OR_FINISH(now_opt, ParseNow(req->has_now(), req->now()));
+  if (static_cast<size_t>(req->stations_size()) > db_->options().max_batch) {
+    reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                 absl::StrCat(req->stations_size(), " stations in one call; at most ",
+                                              db_->options().max_batch, " are accepted")));
+    return reactor;
+  }
+  std::vector<csdb::StationId> stations;
+  stations.reserve(static_cast<size_t>(req->stations_size()));
+  for (int i = 0; i < req->stations_size(); ++i) {
+    absl::StatusOr<uint32_t> station = ParseStationName(req->stations(i));
+    if (!station.ok()) {
+      reactor->Finish(ToGrpc(absl::Status(station.status().code(),
+                                          absl::StrCat("stations[", i, "]: ", station.status().message()))));
+      return reactor;
+    }
+    stations.push_back(csdb::StationId(*station));
+  }
+  const TimeMs now = db_->Now(now_opt);
+  TimeMs until = now + kDefaultProfileHorizon;
+  if (req->window_case() == csdbpb::EstimateWaitProfilesRequest::kUntil) {
+    EVR_ASSIGN_OR_FINISH(t, csdb::TimeFromSeconds(req->until(), "until"));
+    until = t;
+  } else if (req->window_case() == csdbpb::EstimateWaitProfilesRequest::kHorizon) {
+    const double h = req->horizon();
+    if (!(h >= 0) || !std::isfinite(h) || h * 1000.0 > static_cast<double>(db_->options().max_horizon)) {
+      reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                   absl::StrCat("horizon must be 0..", csdb::ToSeconds(db_->options().max_horizon),
+                                                " s, got ", h)));
+      return reactor;
+    }
+    until = now + static_cast<DurationMs>(std::round(h * 1000.0));
+  }
+  std::vector<csdb::WaitProfile> profiles;
+  if (absl::Status s = db_->EstimateWaitProfiles(scenario, stations, req->use_statistics(), now, until, &profiles);
+      !s.ok()) {
+    reactor->Finish(ToGrpc(s));
+    return reactor;
+  }
+  resp->set_now(csdb::ToSeconds(now));
+  resp->set_until(csdb::ToSeconds(std::max(until, now)));
+  resp->mutable_profiles()->Reserve(static_cast<int>(profiles.size()));
+  for (size_t i = 0; i < profiles.size(); ++i) {
+    const csdb::WaitProfile& p = profiles[i];
+    csdbpb::WaitProfile* out = resp->add_profiles();
+    out->set_station(stations.empty() ? static_cast<uint32_t>(i) : stations[i].value());
+    out->set_in_service(p.in_service);
+    if (!p.in_service) continue;
+    out->set_initial_start_time(csdb::ToSeconds(p.initial));
+    out->mutable_arrival_times()->Reserve(static_cast<int>(p.arrivals.size()));
+    out->mutable_charge_start_times()->Reserve(static_cast<int>(p.starts.size()));
+    for (TimeMs a : p.arrivals) out->add_arrival_times(csdb::ToSeconds(a));
+    for (TimeMs v : p.starts) out->add_charge_start_times(csdb::ToSeconds(v));
+  }
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

@@ -60,6 +60,9 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
                                              csdbpb::ExportStatisticsResponse* resp) override;
   grpc::ServerUnaryReactor* EstimateWaits(grpc::CallbackServerContext* ctx, const csdbpb::EstimateWaitsRequest* req,
                                           csdbpb::EstimateWaitsResponse* resp) override;
+  grpc::ServerUnaryReactor* EstimateWaitProfiles(grpc::CallbackServerContext* ctx,
+                                                 const csdbpb::EstimateWaitProfilesRequest* req,
+                                                 csdbpb::EstimateWaitProfilesResponse* resp) override;
   grpc::ServerWriteReactor<csdbpb::WaitChange>* Watch(grpc::CallbackServerContext* ctx,
                                                       const csdbpb::WatchRequest* req) override;
   grpc::ServerUnaryReactor* Ping(grpc::CallbackServerContext* ctx, const csdbpb::PingRequest* req,

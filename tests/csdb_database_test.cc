@@ -257,6 +257,147 @@ TEST_CASE("Database: estimates equal a naive re-simulation on random scenarios",
   CHECK(waited > checked / 10);  // the inputs do make vehicles wait
 }
 
+// Wait profiles against EstimateWaits itself on random scenarios: planned stops, live status,
+// statistics, stations out of service, without points or never touched, windows from none to the
+// horizon, and query times before now, at and next to every breakpoint and planned arrival.
+TEST_CASE("Database: wait profiles evaluate to what EstimateWaits answers", "[csdb][random][profile]") {
+  std::mt19937_64 rng(99);
+  auto uniform = [&](int64_t lo, int64_t hi) { return std::uniform_int_distribution<int64_t>(lo, hi)(rng); };
+  // Station 4 goes out of service, 5 has no points (but stops), 6 is never touched.
+  const std::vector<uint32_t> points = {1, 2, 3, 4, 2, 0, 3};
+  const uint32_t n = static_cast<uint32_t>(points.size());
+  Database db(Stations(points), nullptr, FixedClock());
+  REQUIRE(db.Restore().ok());
+  REQUIRE(db.CreateScenario({"p", false, false}).ok());
+  REQUIRE(db.CreateScenario({"w", true, false}).ok());  // statistics per weekday
+  std::string csv(kStatisticsCsvHeader);
+  for (uint32_t s = 0; s < 4; ++s) {
+    for (int h = 0; h < 24; ++h) csv += absl::StrCat(s, ",*,", h, ",", 0.2 * s + 0.02 * (h % 12), "\n");
+  }
+  csv += "1,2,13,0.95\n";
+  for (const char* scenario : {"p", "w"}) {
+    size_t rows = 0;
+    REQUIRE(db.ImportStatistics(scenario, csv, kT0, &rows).ok());
+    const std::vector<PointUpdate> out_of_order = {{0, PointStatus::kOutOfOrder, std::nullopt},
+                                                   {1, PointStatus::kInoperative, std::nullopt}};
+    REQUIRE(db.ReportStatus(scenario, 4, out_of_order, kT0).ok());
+  }
+  TimeMs now = kT0 + Min(3);
+  int checked = 0, waited = 0, out_of_service = 0;
+  for (int step = 0; step < 240; ++step) {
+    const std::string scenario = step % 2 == 0 ? "p" : "w";
+    const uint32_t s = static_cast<uint32_t>(uniform(0, 5));
+    const int64_t kind = uniform(0, 7);
+    if (kind <= 3) {
+      std::vector<StopSpec> plan;
+      for (uint32_t i = 0; i < static_cast<uint32_t>(uniform(1, 6)); ++i) {
+        const TimeMs ahead = uniform(0, 3) == 0 ? uniform(1, 3 * kMsPerDay) : uniform(1, 8 * kMsPerHour);
+        plan.push_back({i, StationId(s), now + ahead, uniform(Min(1), Min(90))});
+      }
+      AnnounceResult r;
+      REQUIRE(db.AnnounceStops(scenario, absl::StrCat("v", uniform(0, 30)), "t", plan, false, now, &r).ok());
+    } else if (kind == 4 && points[s] > 0 && s != 4) {
+      const uint32_t p = static_cast<uint32_t>(uniform(0, points[s] - 1));
+      const std::vector<PointUpdate> u = {{p, PointStatus::kCharging, now + uniform(0, Min(120))}};
+      REQUIRE(db.ReportStatus(scenario, s, u, now).ok());
+    } else if (kind == 5) {
+      now += uniform(0, 3) == 0 ? uniform(0, 5 * kMsPerHour) : uniform(0, Min(20));
+    }
+    const bool stats = uniform(0, 2) != 0;
+    const int64_t w = uniform(0, 4);
+    const TimeMs until = now + (w == 0 ? 0 : w == 1 ? uniform(1, kMsPerHour) : w == 2 ? 48 * kMsPerHour
+                                : w == 3 ? uniform(1, 7 * kMsPerDay) : 7 * kMsPerDay);
+    std::vector<WaitProfile> all;
+    REQUIRE(db.EstimateWaitProfiles(scenario, {}, stats, now, until, &all).ok());
+    REQUIRE(all.size() == n);
+    // A list of stations answers in its order, the same profiles.
+    const std::vector<StationId> some = {StationId(3), StationId(0), StationId(3)};
+    std::vector<WaitProfile> listed;
+    REQUIRE(db.EstimateWaitProfiles(scenario, some, stats, now, until, &listed).ok());
+    REQUIRE(listed.size() == 3);
+    CHECK(listed[0] == all[3]);
+    CHECK(listed[1] == all[0]);
+    CHECK(listed[2] == all[3]);
+    for (uint32_t st = 0; st < n; ++st) {
+      const WaitProfile& p = all[st];
+      std::vector<TimeMs> at = {now - Min(30), now - 1, now, now + 1, until};
+      for (TimeMs a : p.arrivals) at.insert(at.end(), {a - 1, a, a + 1});
+      for (int v = 0; v <= 30; ++v) {
+        const auto stops = db.VehicleStops(scenario, absl::StrCat("v", v));
+        REQUIRE(stops.ok());
+        for (const auto& [key, spec] : *stops) {
+          if (spec.station == StationId(st)) at.insert(at.end(), {spec.arrival - 1, spec.arrival, spec.arrival + 1});
+        }
+      }
+      for (int q = 0; q < 40; ++q) at.push_back(now + uniform(-Min(60), until - now));
+      std::vector<EstimateQuery> queries;
+      for (TimeMs t : at) {
+        if (t <= until && t >= 0) queries.push_back({StationId(st), t});
+      }
+      std::vector<Estimate> want;
+      for (size_t from = 0; from < queries.size(); from += 10'000) {
+        std::vector<Estimate> part;
+        const auto chunk =
+            std::span<const EstimateQuery>(queries).subspan(from, std::min<size_t>(10'000, queries.size() - from));
+        const absl::Status status = db.EstimateWaits(scenario, chunk, stats, now, &part);
+        INFO(status);
+        REQUIRE(status.ok());
+        want.insert(want.end(), part.begin(), part.end());
+      }
+      for (size_t i = 0; i < queries.size(); ++i) {
+        const TimeMs t = std::max(queries[i].arrival, now);
+        const TimeMs start = p.StartTime(t);
+        const bool in_service = start < kNever;
+        if (in_service != want[i].in_service || (in_service && start != want[i].start)) {
+          FAIL("step " << step << " station " << st << " stats " << stats << " t-now " << queries[i].arrival - now
+                       << " until-now " << until - now << ": profile " << start << ", EstimateWaits "
+                       << want[i].start);
+        }
+        ++checked;
+        if (!in_service) ++out_of_service;
+        if (in_service && start > t) ++waited;
+      }
+    }
+  }
+  CHECK(checked > 50'000);
+  CHECK(waited > checked / 20);
+  CHECK(out_of_service > 0);
+}
+
+TEST_CASE("Database: wait profiles of idle stations, and bad profile requests", "[csdb][profile]") {
+  Database db(Stations({2, 1}), nullptr, FixedClock());
+  REQUIRE(db.Restore().ok());
+  std::vector<WaitProfile> out;
+  // Nothing known: free at every time.
+  REQUIRE(db.EstimateWaitProfiles(kDefaultScenario, {}, true, kT0, kT0 + 48 * kMsPerHour, &out).ok());
+  REQUIRE(out.size() == 2);
+  CHECK(out[0] == WaitProfile{});
+  CHECK(out[1] == WaitProfile{});
+  const std::vector<StopSpec> plan = {{0, StationId(1), kT0 + Min(10), Min(30)}};
+  AnnounceResult r;
+  REQUIRE(db.AnnounceStops(kDefaultScenario, "car", "t", plan, false, std::nullopt, &r).ok());
+  REQUIRE(db.EstimateWaitProfiles(kDefaultScenario, {}, false, kT0, kT0 + kMsPerHour, &out).ok());
+  CHECK(out[1] == WaitProfile{true, 0, {kT0 + Min(10)}, {kT0 + Min(40)}});
+  // Once now passes the stop, it is gone from the profile as from the estimates.
+  REQUIRE(db.EstimateWaitProfiles(kDefaultScenario, {}, false, kT0 + Min(10), kT0 + kMsPerHour, &out).ok());
+  CHECK(out[1] == WaitProfile{});
+  CHECK(db.VehicleStops(kDefaultScenario, "car")->empty());
+
+  const std::vector<StationId> unknown = {StationId(0), StationId(9)};
+  absl::Status s = db.EstimateWaitProfiles(kDefaultScenario, unknown, false, kT0, kT0, &out);
+  CHECK(s.code() == absl::StatusCode::kNotFound);
+  CHECK_THAT(std::string(s.message()), Catch::Contains("stations[1]: station 9"));
+  CHECK(db.EstimateWaitProfiles("nope", {}, false, kT0, kT0, &out).code() == absl::StatusCode::kNotFound);
+  CHECK(db.EstimateWaitProfiles("Bad Name", {}, false, kT0, kT0, &out).code() == absl::StatusCode::kInvalidArgument);
+  CHECK(db.EstimateWaitProfiles(kDefaultScenario, {}, false, kT0, kT0 + 7 * kMsPerDay, &out).ok());
+  s = db.EstimateWaitProfiles(kDefaultScenario, {}, false, kT0, kT0 + 7 * kMsPerDay + 1, &out);
+  CHECK(s.code() == absl::StatusCode::kInvalidArgument);
+  CHECK_THAT(std::string(s.message()), Catch::Contains("until"));
+  const std::vector<StationId> many(10'001, StationId(0));
+  CHECK(db.EstimateWaitProfiles(kDefaultScenario, many, false, kT0, kT0, &out).code() ==
+        absl::StatusCode::kInvalidArgument);
+}
+
 TEST_CASE("Database: a watcher hears of changes beyond its threshold only", "[csdb][watch]") {
   Database db(Stations({1}), nullptr, FixedClock());
   REQUIRE(db.Restore().ok());

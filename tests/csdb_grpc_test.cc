@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <thread>
 
 #include "proto/csdb.grpc.pb.h"
@@ -285,6 +287,152 @@ TEST_CASE("gRPC: bad requests get the right status and a message", "[grpc]") {
     csdbpb::PingResponse resp;
     CHECK(f.stub->Ping(&ctx, {}, &resp).error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
   }
+}
+
+// A client following the rule documented at WaitProfile in csdb.proto, in seconds on the wire.
+struct ClientProfile {
+  static int64_t Ms(double s) { return static_cast<int64_t>(std::round(s * 1000.0)); }
+  // (in_service, wait in seconds) for an arrival at `arrival` (s).
+  static std::pair<bool, double> Wait(const csdbpb::EstimateWaitProfilesResponse& resp, uint32_t station,
+                                      double arrival) {
+    const csdbpb::WaitProfile& p = resp.profiles(static_cast<int>(station));
+    if (!p.in_service()) return {false, 0};
+    const int64_t t = std::max(Ms(arrival), Ms(resp.now()));
+    int64_t v = Ms(p.initial_start_time());
+    for (int j = 0; j < p.arrival_times_size() && Ms(p.arrival_times(j)) < t; ++j) v = Ms(p.charge_start_times(j));
+    return {true, static_cast<double>(std::max(t, v) - t) / 1000.0};
+  }
+};
+
+TEST_CASE("gRPC: EstimateWaitProfiles, evaluated as documented, equal EstimateWaits", "[grpc][profile]") {
+  Fixture f;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ahead(0, 4 * 3600);
+  csdbpb::AnnounceStopsResponse r;
+  std::vector<double> arrivals;
+  for (int v = 0; v < 40; ++v) {
+    const double a = kNow + std::floor(ahead(rng)) + (v % 3) * 0.25;
+    arrivals.push_back(a);
+    REQUIRE(f.Announce("", "car" + std::to_string(v), a, 600 + 60 * (v % 7), &r,
+                       "stations/" + std::to_string(v % 2)).ok());
+  }
+  {  // station 2 out of service
+    csdbpb::ReportStatusRequest req;
+    req.set_station("stations/2");
+    req.set_now(kNow);
+    for (uint32_t p = 0; p < 2; ++p) {
+      auto* cp = req.add_charge_points();
+      cp->set_charge_point(p);
+      cp->set_status("OUTOFORDER");
+    }
+    csdbpb::ReportStatusResponse resp;
+    REQUIRE(f.stub->ReportStatus(Fixture::Ctx(true).get(), req, &resp).ok());
+  }
+  csdbpb::EstimateWaitProfilesRequest req;
+  req.set_now(kNow);
+  csdbpb::EstimateWaitProfilesResponse prof;
+  REQUIRE(f.stub->EstimateWaitProfiles(Fixture::Ctx().get(), req, &prof).ok());
+  CHECK(prof.now() == kNow);
+  CHECK(prof.until() == kNow + 48 * 3600);  // the default window
+  REQUIRE(prof.profiles_size() == 3);
+  CHECK(prof.profiles(0).arrival_times_size() > 0);
+  CHECK_FALSE(prof.profiles(2).in_service());
+  csdbpb::EstimateWaitsRequest est;
+  est.set_now(kNow);
+  for (uint32_t s = 0; s < 3; ++s) {
+    std::vector<double> at = {kNow - 100, kNow, kNow + 0.0004, kNow + 48 * 3600};
+    for (double a : arrivals) at.insert(at.end(), {a - 0.001, a - 0.0004, a, a + 0.0004, a + 0.0006, a + 0.001});
+    for (int q = 0; q < 200; ++q) at.push_back(kNow + ahead(rng));
+    for (double a : at) {
+      auto* q = est.add_queries();
+      q->set_station("stations/" + std::to_string(s));
+      q->set_arrival_time(a);
+    }
+  }
+  csdbpb::EstimateWaitsResponse want;
+  REQUIRE(f.stub->EstimateWaits(Fixture::Ctx().get(), est, &want).ok());
+  int waits = 0;
+  for (int i = 0; i < est.queries_size(); ++i) {
+    const uint32_t s = static_cast<uint32_t>(est.queries(i).station().back() - '0');
+    const auto [in_service, wait] = ClientProfile::Wait(prof, s, est.queries(i).arrival_time());
+    REQUIRE(in_service == want.estimates(i).in_service());
+    REQUIRE(wait == want.estimates(i).wait());
+    if (wait > 0) ++waits;
+  }
+  CHECK(waits > 50);
+
+  // A list of stations, an explicit window, the statistics flag.
+  req.add_stations("stations/1");
+  req.add_stations("stations/0");
+  req.set_horizon(3600);
+  req.set_use_statistics(true);
+  csdbpb::EstimateWaitProfilesResponse two;
+  REQUIRE(f.stub->EstimateWaitProfiles(Fixture::Ctx().get(), req, &two).ok());
+  REQUIRE(two.profiles_size() == 2);
+  CHECK(two.until() == kNow + 3600);
+  CHECK(two.profiles(0).station() == 1);
+  CHECK(two.profiles(1).station() == 0);
+  for (int j = 0; j < two.profiles(1).arrival_times_size(); ++j) {
+    CHECK(two.profiles(1).arrival_times(j) == prof.profiles(0).arrival_times(j));
+    CHECK(two.profiles(1).arrival_times(j) < kNow + 3600);
+  }
+  req.set_until(kNow - 50);  // before now: holds up to now
+  REQUIRE(f.stub->EstimateWaitProfiles(Fixture::Ctx().get(), req, &two).ok());
+  CHECK(two.until() == kNow);
+  CHECK(two.profiles(0).arrival_times_size() == 0);
+}
+
+TEST_CASE("gRPC: bad EstimateWaitProfiles requests get the right status", "[grpc][profile]") {
+  Fixture f;
+  const auto code = [&](const csdbpb::EstimateWaitProfilesRequest& req, std::string* message = nullptr) {
+    csdbpb::EstimateWaitProfilesResponse resp;
+    const grpc::Status s = f.stub->EstimateWaitProfiles(Fixture::Ctx().get(), req, &resp);
+    if (message != nullptr) *message = s.error_message();
+    return s.error_code();
+  };
+  csdbpb::EstimateWaitProfilesRequest req;
+  req.set_now(kNow);
+  CHECK(code(req) == grpc::StatusCode::OK);
+  req.set_scenario("scenarios/nope");
+  CHECK(code(req) == grpc::StatusCode::NOT_FOUND);
+  req.set_scenario("nope");
+  CHECK(code(req) == grpc::StatusCode::INVALID_ARGUMENT);
+  req.clear_scenario();
+  std::string message;
+  req.add_stations("stations/0");
+  req.add_stations("stations/99");
+  CHECK(code(req, &message) == grpc::StatusCode::NOT_FOUND);
+  CHECK_THAT(message, Catch::Contains("station 99"));
+  req.clear_stations();
+  req.add_stations("99");
+  CHECK(code(req, &message) == grpc::StatusCode::INVALID_ARGUMENT);
+  CHECK_THAT(message, Catch::Contains("stations[0]"));
+  req.clear_stations();
+  req.set_horizon(std::nan(""));
+  CHECK(code(req) == grpc::StatusCode::INVALID_ARGUMENT);
+  req.set_horizon(-1);
+  CHECK(code(req) == grpc::StatusCode::INVALID_ARGUMENT);
+  req.set_horizon(std::numeric_limits<double>::infinity());
+  CHECK(code(req) == grpc::StatusCode::INVALID_ARGUMENT);
+  req.set_horizon(7 * 86400);
+  CHECK(code(req) == grpc::StatusCode::OK);
+  req.set_horizon(7 * 86400 + 1);
+  CHECK(code(req, &message) == grpc::StatusCode::INVALID_ARGUMENT);
+  CHECK_THAT(message, Catch::Contains("horizon"));
+  req.set_until(kNow + 7 * 86400 + 1);
+  CHECK(code(req, &message) == grpc::StatusCode::INVALID_ARGUMENT);
+  CHECK_THAT(message, Catch::Contains("until"));
+  req.set_until(std::nan(""));
+  CHECK(code(req) == grpc::StatusCode::INVALID_ARGUMENT);
+  req.set_until(-5);
+  CHECK(code(req) == grpc::StatusCode::INVALID_ARGUMENT);
+  req.set_until(kNow);
+  req.set_now(std::nan(""));
+  CHECK(code(req) == grpc::StatusCode::INVALID_ARGUMENT);
+  req.set_now(kNow);
+  for (int i = 0; i < 10'001; ++i) req.add_stations("stations/0");
+  CHECK(code(req, &message) == grpc::StatusCode::INVALID_ARGUMENT);
+  CHECK_THAT(message, Catch::Contains("10001"));
 }
 
 TEST_CASE("gRPC: Watch streams wait changes of a vehicle's stops", "[grpc][watch]") {

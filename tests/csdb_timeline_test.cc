@@ -152,6 +152,107 @@ TEST_CASE("Timeline: incremental updates equal a naive re-simulation on random i
   CHECK(checked == 400 * 60 * 8);
 }
 
+// A profile is StartTime in another form: equal at every time up to its `until`, in particular at
+// and next to every arrival, with ties, live status and out-of-service points.
+TEST_CASE("Timeline: a wait profile evaluates to StartTime at every time up to its end",
+          "[timeline][random][profile]") {
+  std::mt19937_64 rng(4711);
+  auto uniform = [&](int64_t lo, int64_t hi) { return std::uniform_int_distribution<int64_t>(lo, hi)(rng); };
+  int checked = 0, waits = 0;
+  size_t kept = 0, stops_seen = 0;
+  for (int round = 0; round < 300; ++round) {
+    const uint32_t points = static_cast<uint32_t>(uniform(0, 4));
+    const int64_t span = uniform(10, 3000);
+    Timeline t(points);
+    std::vector<TimeMs> free_at(points, 0);
+    for (TimeMs& f : free_at) {
+      const int64_t r = uniform(0, 9);
+      f = r == 0 ? kNever : r <= 4 ? 0 : uniform(0, span / 2);
+    }
+    t.SetFreeTimes(free_at);
+    std::vector<TimeMs> arrivals;
+    const int64_t count = uniform(0, 80);
+    for (int64_t k = 0; k < count; ++k) {
+      const TimeMs a = uniform(1, span);
+      t.Insert(a, static_cast<uint64_t>(k + 1), uniform(0, span / 8 + 1));
+      arrivals.push_back(a);
+    }
+    const TimeMs until = uniform(0, span + 10);
+    const WaitProfile p = t.Profile(until);
+    stops_seen += t.size();
+    kept += p.arrivals.size();
+    REQUIRE(p.arrivals.size() == p.starts.size());
+    CHECK(std::adjacent_find(p.arrivals.begin(), p.arrivals.end(), std::greater_equal<>()) == p.arrivals.end());
+    CHECK(std::adjacent_find(p.starts.begin(), p.starts.end(), std::greater_equal<>()) == p.starts.end());
+    CHECK(p.in_service == (t.StartTime(0) < kNever));
+    std::vector<TimeMs> at;
+    for (TimeMs a : arrivals) at.insert(at.end(), {a - 1, a, a + 1});
+    for (int q = 0; q < 50; ++q) at.push_back(uniform(0, until));
+    at.push_back(until);
+    for (TimeMs x : at) {
+      if (x < 0 || x > until) continue;
+      const TimeMs want = t.StartTime(x);
+      if (p.StartTime(x) != want) {
+        FAIL("round " << round << " points " << points << " t " << x << ": profile " << p.StartTime(x)
+                      << ", timeline " << want);
+      }
+      ++checked;
+      if (want < kNever && want > x) ++waits;
+    }
+  }
+  CHECK(checked > 300 * 50);
+  CHECK(waits > checked / 10);
+  CHECK(kept < stops_seen / 2);  // the compression leaves most breakpoints out
+}
+
+TEST_CASE("Timeline: profiles of stations without points, out of service, idle or free", "[timeline][profile]") {
+  Timeline none(0);
+  none.Insert(1000, 1, 10);
+  CHECK_FALSE(none.Profile(5000).in_service);
+  CHECK(none.Profile(5000).StartTime(10) == kNever);
+  Timeline out(2);
+  const std::vector<TimeMs> all_out = {kNever, kNever};
+  out.SetFreeTimes(all_out);
+  out.Insert(1000, 1, 10);
+  const WaitProfile po = out.Profile(5000);
+  CHECK_FALSE(po.in_service);
+  CHECK(po.arrivals.empty());
+  CHECK(po.StartTime(2000) == kNever);
+  // Idle: no breakpoints at all; busy now: only the initial value.
+  Timeline idle(3);
+  CHECK(idle.Profile(5000) == WaitProfile{true, 0, {}, {}});
+  Timeline busy(1);
+  const std::vector<TimeMs> until_800 = {800};
+  busy.SetFreeTimes(until_800);
+  CHECK(busy.Profile(5000) == WaitProfile{true, 800, {}, {}});
+  // One point, busy until 800: a stop at 1000 for 500 keeps it until 1500; one at 1200 waits
+  // until 1500 and keeps it until 1800; one at 3000 finds it free but keeps it until 3100. Stops
+  // at or after `until` are left out.
+  busy.Insert(1000, 1, 500);
+  busy.Insert(1200, 2, 300);
+  busy.Insert(3000, 3, 100);
+  busy.Insert(4000, 4, 100);
+  CHECK(busy.Profile(4000) == WaitProfile{true, 800, {1000, 1200, 3000}, {1500, 1800, 3100}});
+  CHECK(busy.Profile(1200) == WaitProfile{true, 800, {1000}, {1500}});
+  CHECK(busy.Profile(4001).arrivals.size() == 4);
+  CHECK(busy.Profile(4001).StartTime(4001) == 4100);
+  CHECK(busy.Profile(4000).StartTime(700) == 800);
+  CHECK(busy.Profile(4000).StartTime(1000) == 1000);
+  CHECK(busy.Profile(4000).StartTime(1001) == 1500);
+  CHECK(busy.Profile(4000).StartTime(1201) == 1800);
+  CHECK(busy.Profile(4000).StartTime(3050) == 3100);
+  // Two points: one stop leaves a point free (left out); the second fills both until 1500 (kept);
+  // a third at the same arrival as the second replaces it.
+  Timeline two(2);
+  two.Insert(1000, 1, 500);
+  CHECK(two.Profile(5000) == WaitProfile{true, 0, {}, {}});
+  two.Insert(1100, 2, 900);
+  CHECK(two.Profile(5000) == WaitProfile{true, 0, {1100}, {1500}});
+  two.Insert(1100, 3, 100);
+  CHECK(two.Profile(5000) == WaitProfile{true, 0, {1100}, {1600}});
+  CHECK(two.Profile(5000).StartTime(1101) == two.StartTime(1101));
+}
+
 TEST_CASE("Timeline: EraseOrdersBelow removes statistical stops only", "[timeline]") {
   Timeline t = PaperTimeline();
   const TimeMs before = t.StartTime(U(5.6));

@@ -7,6 +7,8 @@
 #include <grpcpp/grpcpp.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,12 +17,14 @@
 #include <random>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "csdb/database.h"
 #include "proto/csdb.grpc.pb.h"
 #include "proto/router.grpc.pb.h"
 #include "router/planner.h"
 #include "router/route_geometry.h"
 #include "router/station_distances.h"
+#include "server/csdb_oracle.h"
 #include "server/csdb_server.h"
 #include "server/csdb_stations.h"
 #include "server/router_server.h"
@@ -113,8 +117,54 @@ struct Csdb {
     REQUIRE(started.ok());
     server = *std::move(started);
     address = "127.0.0.1:" + std::to_string(server->port());
-    stub = cpb::Csdb::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+    // As the router server's channels: wait profiles may exceed gRPC's default 4 MB.
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(CsdbChannels::kMaxReceiveBytes);
+    stub = cpb::Csdb::NewStub(grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+    small_stub = cpb::Csdb::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
   }
+  std::unique_ptr<cpb::Csdb::Stub> small_stub;  // gRPC's default message limit
+};
+
+// A CSDB from before EstimateWaitProfiles: only EstimateWaits (forwarded to a real one); every
+// other method is UNIMPLEMENTED.
+class OldCsdb final : public cpb::Csdb::Service {
+ public:
+  explicit OldCsdb(cpb::Csdb::Stub* real) : real_(real) {
+    grpc::ServerBuilder builder;
+    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port_);
+    builder.RegisterService(this);
+    server_ = builder.BuildAndStart();
+    REQUIRE(server_ != nullptr);
+    stub_ = cpb::Csdb::NewStub(
+        grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials()));
+  }
+  ~OldCsdb() override { server_->Shutdown(); }
+  grpc::Status EstimateWaits(grpc::ServerContext*, const cpb::EstimateWaitsRequest* req,
+                             cpb::EstimateWaitsResponse* resp) override {
+    grpc::ClientContext ctx;
+    return real_->EstimateWaits(&ctx, *req, resp);
+  }
+  cpb::Csdb::Stub* stub() { return stub_.get(); }
+  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  cpb::Csdb::Stub* real_;
+  int port_ = 0;
+  std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<cpb::Csdb::Stub> stub_;
+};
+
+// Forwards to another oracle with a batch size of its own.
+class BatchedAs final : public WaitingOracle {
+ public:
+  BatchedAs(const WaitingOracle& oracle, size_t batch) : oracle_(oracle), batch_(batch) {}
+  void ExpectedWait(std::span<const WaitQuery> q, std::span<double> w) const override { oracle_.ExpectedWait(q, w); }
+  size_t PreferredBatch() const override { return batch_; }
+
+ private:
+  const WaitingOracle& oracle_;
+  size_t batch_;
 };
 
 void SetPoint(LatLon p, pb::Waypoint* w) {
@@ -542,8 +592,10 @@ TEST_CASE("Health is SERVING and reflection lists the Router", "[router_server]"
 TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
   EVR_REQUIRE_DATASET(path, "germany");
   Csdb csdb(path);
-  Router r(path, csdb.address, /*threads=*/1);
-  // With waits from the CSDB a Germany plan makes hundreds of EstimateWaits calls: long enough.
+  // With waits from a CSDB without wait profiles a Germany plan makes hundreds of EstimateWaits
+  // calls: long enough.
+  OldCsdb old(csdb.stub.get());
+  Router r(path, old.address(), /*threads=*/1);
   pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 20, pb::STRATEGY_ECONOMIC);
   req.mutable_csdb()->set_enabled(true);
   req.mutable_csdb()->set_now(kDepart);
@@ -565,15 +617,26 @@ TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
     canceller.join();
     CHECK(s.error_code() == grpc::StatusCode::CANCELLED);
   }
-  // The one worker is free again and answers in full; the stopped searches were counted (the
-  // server sees the deadline or the cancellation before or during the search).
+  // The one worker is free again and answers in full.
   resp.Clear();
+  const auto start = std::chrono::steady_clock::now();
   REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  const auto full_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
   CHECK(resp.stats().csdb_calls() > 10);
-  for (int i = 0; i < 100 && r.server->service().interrupted_searches() < before + 3; ++i) {
+  // A deadline of a quarter of that search reaches the server (the 1 ms ones above may be refused
+  // by gRPC before any handler runs, so they prove nothing about the search) and must stop it
+  // midway: the server counts the interrupted search.
+  const uint64_t mid = r.server->service().interrupted_searches();
+  const int quarter_ms = static_cast<int>(std::max<int64_t>(10, full_ms / 4));
+  s = r.stub->PlanChargingRoute(Ctx(quarter_ms).get(), req, &resp);
+  CHECK(s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
+  for (int i = 0; i < 200 && r.server->service().interrupted_searches() < mid + 1; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  CHECK(r.server->service().interrupted_searches() >= before + 2);
+  INFO("full search " << full_ms << " ms, deadline " << quarter_ms << " ms");
+  CHECK(r.server->service().interrupted_searches() >= mid + 1);
+  CHECK(r.server->service().interrupted_searches() >= before + 1);
 }
 
 TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAILABLE or a flagged fallback",
@@ -641,6 +704,204 @@ TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAI
   CHECK(fallback.waits_fallback());
   CHECK(fallback.totals().total_s() == Approx(free_plan.totals().total_s()));
   CHECK(fallback.totals().waiting_s() == 0);
+}
+
+// Fills the CSDB: at every station, stops of other cars for ten hours after kDepart (several per
+// point, so that many arrivals wait), every 50th station out of order; statistics in scenario
+// "stats" (30 % + 2 % per hour of day at every station).
+void FillCsdb(csdb::Database& db) {
+  std::mt19937_64 rng(3);
+  const csdb::TimeMs now = static_cast<csdb::TimeMs>(kDepart * 1000);
+  REQUIRE(db.CreateScenario({"stats", false, false}).ok());
+  std::string csv(csdb::kStatisticsCsvHeader);
+  for (const csdb::Station& st : db.stations()) {
+    const uint32_t id = st.id.value();
+    const uint32_t points = static_cast<uint32_t>(st.points.size());
+    for (int h = 0; h < 24; ++h) csv += absl::StrCat(id, ",*,", h, ",", 0.3 + 0.02 * (h % 12), "\n");
+    std::vector<csdb::StopSpec> stops;
+    for (uint32_t i = 0; i < points * 4; ++i) {
+      stops.push_back({i, st.id, now + static_cast<csdb::TimeMs>(rng() % (10 * csdb::kMsPerHour)) + 1,
+                       static_cast<csdb::DurationMs>(20 * csdb::kMsPerMinute + rng() % (40 * csdb::kMsPerMinute))});
+    }
+    for (const char* scenario : {"default", "stats"}) {
+      csdb::AnnounceResult result;
+      REQUIRE(db.AnnounceStops(scenario, "others", absl::StrCat("s", id), stops, false, now, &result).ok());
+      if (id % 50 == 7 && points > 0) {
+        std::vector<csdb::PointUpdate> down;
+        for (uint32_t p = 0; p < points; ++p) down.push_back({p, csdb::PointStatus::kOutOfOrder, std::nullopt});
+        REQUIRE(db.ReportStatus(scenario, id, down, now).ok());
+      }
+    }
+  }
+  size_t rows = 0;
+  REQUIRE(db.ImportStatistics("stats", csv, now, &rows).ok());
+}
+
+TEST_CASE("Waits from wait profiles equal per-batch EstimateWaits, in one CSDB call", "[router_server][profile]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Csdb csdb(path);
+  FillCsdb(*csdb.db);
+  Router r(path, csdb.address);
+  OldCsdb old(csdb.stub.get());
+  Planner core(r.data(), StationDistances::Build(r.data(), 1));
+  struct Trip {
+    LatLon from, to;
+    Strategy strategy;
+    bool stats;
+  };
+  const Trip trips[] = {{kHamburg, kMunich, Strategy::kAdaptive, false},
+                        {kHamburg, kMunich, Strategy::kAdaptive, true},
+                        {kFrankfurt, kHamburg, Strategy::kMinCharge, false},
+                        {kMunich, kFrankfurt, Strategy::kFastest, true}};
+  double waited = 0;
+  for (const Trip& trip : trips) {
+    pb::PlanChargingRouteRequest req = PlanReq(trip.from, trip.to, 40, pb::STRATEGY_ADAPTIVE);
+    req.set_strategy(static_cast<pb::Strategy>(static_cast<int>(trip.strategy) + 1));
+    req.mutable_csdb()->set_enabled(true);
+    req.mutable_csdb()->set_now(kDepart);
+    req.mutable_csdb()->set_use_statistics(trip.stats);
+    if (trip.stats) req.mutable_csdb()->set_scenario("stats");
+    pb::PlanChargingRouteResponse resp;
+    REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+    CHECK(resp.stats().csdb_calls() == 1);
+
+    PlanRequest plan_req;
+    plan_req.origin = resp.origin().node();
+    plan_req.destination = resp.destination().node();
+    plan_req.departure_s = kDepart;
+    plan_req.vehicle = GenericVehicle(40);
+    plan_req.strategy = trip.strategy;
+    CsdbOracle::Options o;
+    o.scenario = trip.stats ? "scenarios/stats" : "";
+    o.use_statistics = trip.stats;
+    o.now = kDepart;
+    CsdbOracle profiles(csdb.stub.get(), o);
+    o.per_batch = true;
+    CsdbOracle batched(csdb.stub.get(), o);
+    o.per_batch = false;
+    CsdbOracle older(old.stub(), o);  // falls back to EstimateWaits by itself
+    CsdbOracle small(csdb.small_stub.get(), o);  // so does it when the profiles exceed 4 MB
+    const size_t batch = CsdbOracle::kPreferredBatch;
+    absl::StatusOr<Plan> a = core.PlanTrip(plan_req, BatchedAs(profiles, batch));
+    absl::StatusOr<Plan> b = core.PlanTrip(plan_req, BatchedAs(batched, batch));
+    absl::StatusOr<Plan> c = core.PlanTrip(plan_req, BatchedAs(older, batch));
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    REQUIRE(c.ok());
+    absl::StatusOr<Plan> d = core.PlanTrip(plan_req, BatchedAs(small, batch));
+    REQUIRE(d.ok());
+    CHECK(small.failed().ok());
+    CHECK(small.using_profiles() == !trip.stats);  // with statistics they are larger than 4 MB
+    REQUIRE(a->status == PlanStatus::kOk);
+    INFO(profiles.failed());
+    CHECK(profiles.failed().ok());
+    CHECK(batched.failed().ok());
+    CHECK(older.failed().ok());
+    CHECK(profiles.using_profiles());
+    CHECK_FALSE(batched.using_profiles());
+    CHECK_FALSE(older.using_profiles());
+    CHECK(profiles.calls() == 1);
+    CHECK(batched.calls() == b->stats.oracle_batches);
+    CHECK(older.calls() == c->stats.oracle_batches + 1);  // the UNIMPLEMENTED try first
+    CHECK(b->stats.oracle_batches > 10);
+    // The same questions got the same answers: the same search and plan.
+    for (const Plan* other : {&*b, &*c, &*d}) {
+      CHECK(other->stats.oracle_queries == a->stats.oracle_queries);
+      CHECK(other->stats.expanded == a->stats.expanded);
+      CHECK(other->total_s == a->total_s);
+      CHECK(other->waiting_s == a->waiting_s);
+      REQUIRE(other->stops.size() == a->stops.size());
+      for (size_t i = 0; i < a->stops.size(); ++i) {
+        CHECK(other->stops[i].station == a->stops[i].station);
+        CHECK(other->stops[i].wait_s == a->stops[i].wait_s);
+        CHECK(other->stops[i].arrival_s == a->stops[i].arrival_s);
+      }
+    }
+    waited += a->waiting_s;
+    // The router server plans with profiles: the same plan.
+    CHECK(resp.totals().total_s() == Approx(a->total_s));
+    CHECK(resp.totals().waiting_s() == Approx(a->waiting_s));
+    REQUIRE(resp.stops_size() == static_cast<int>(a->stops.size()));
+
+  }
+  CHECK(waited > 0);  // the filled CSDB does make plans wait
+}
+
+TEST_CASE("Wait profiles: questions beyond the window widen it, and CSDB errors keep their meaning",
+          "[router_server][profile]") {
+  EVR_REQUIRE_DATASET(path, "germany");
+  Csdb csdb(path);
+  FillCsdb(*csdb.db);
+  CsdbOracle::Options o;
+  o.now = kDepart;
+  o.profile_window_s = 3600;
+  CsdbOracle oracle(csdb.stub.get(), o);
+  o.per_batch = true;
+  CsdbOracle batched(csdb.stub.get(), o);
+  std::mt19937 rng(8);
+  const uint32_t stations = static_cast<uint32_t>(csdb.db->stations().size());
+  std::vector<WaitQuery> queries;
+  for (int i = 0; i < 3000; ++i) {
+    const double at = kDepart - 600 + static_cast<double>(rng() % 40'000) + static_cast<double>(rng() % 1000) / 1000.0;
+    queries.push_back({static_cast<uint32_t>(rng() % stations), at});
+  }
+  // In time order, in batches of 100: the window (one hour) has to grow a few times.
+  std::sort(queries.begin(), queries.end(),
+            [](const WaitQuery& a, const WaitQuery& b) { return a.arrival_s < b.arrival_s; });
+  std::vector<double> got(queries.size()), want(queries.size());
+  for (size_t i = 0; i < queries.size(); i += 100) {
+    oracle.ExpectedWait(std::span(queries).subspan(i, 100), std::span(got).subspan(i, 100));
+    batched.ExpectedWait(std::span(queries).subspan(i, 100), std::span(want).subspan(i, 100));
+  }
+  REQUIRE(oracle.failed().ok());
+  REQUIRE(batched.failed().ok());
+  CHECK(oracle.using_profiles());
+  CHECK(oracle.calls() >= 5);
+  CHECK(oracle.calls() <= 15);
+  int waits = 0, unusable = 0;
+  for (size_t i = 0; i < queries.size(); ++i) {
+    CHECK(got[i] == want[i]);
+    if (std::isinf(want[i])) ++unusable;
+    if (want[i] > 0 && !std::isinf(want[i])) ++waits;
+  }
+  CHECK(waits > 100);
+  CHECK(unusable > 0);
+
+  // Errors: an unknown scenario, a station the CSDB does not know, arrivals beyond its horizon;
+  // after the first failure only zeros, and no more calls.
+  const std::vector<WaitQuery> one = {{0, kDepart + 60}};
+  std::vector<double> wait(1, -1);
+  o.per_batch = false;
+  o.scenario = "scenarios/nope";
+  CsdbOracle unknown(csdb.stub.get(), o);
+  unknown.ExpectedWait(one, wait);
+  CHECK(unknown.failed().code() == absl::StatusCode::kNotFound);
+  CHECK(wait[0] == 0);
+  unknown.ExpectedWait(one, wait);
+  CHECK(unknown.calls() == 1);
+  o.scenario.clear();
+  CsdbOracle far(csdb.stub.get(), o);
+  const std::vector<WaitQuery> later = {{0, kDepart + 8 * 86400}};
+  far.ExpectedWait(later, wait);
+  CHECK(far.failed().code() == absl::StatusCode::kInvalidArgument);
+  CsdbOracle beyond(csdb.stub.get(), o);
+  const std::vector<WaitQuery> no_such = {{0, kDepart}, {stations + 5, kDepart}};
+  std::vector<double> two(2, -1);
+  beyond.ExpectedWait(no_such, two);
+  CHECK(beyond.failed().code() == absl::StatusCode::kNotFound);
+  CHECK_THAT(std::string(beyond.failed().message()), Catch::Contains("station " + std::to_string(stations + 5)));
+  CHECK(two[0] == 0);
+  CHECK(two[1] == 0);
+  CsdbOracle nan(csdb.stub.get(), o);
+  const std::vector<WaitQuery> bad = {{0, std::nan("")}};
+  nan.ExpectedWait(bad, wait);
+  CHECK(nan.failed().code() == absl::StatusCode::kInvalidArgument);
+  o.deadline = std::chrono::system_clock::now() + std::chrono::seconds(5);
+  auto gone = cpb::Csdb::NewStub(grpc::CreateChannel("127.0.0.1:1", grpc::InsecureChannelCredentials()));
+  CsdbOracle unreachable(gone.get(), o);
+  unreachable.ExpectedWait(one, wait);
+  CHECK(unreachable.failed().code() == absl::StatusCode::kUnavailable);
+  CHECK_THAT(std::string(unreachable.failed().message()), Catch::Contains("CSDB"));
 }
 
 TEST_CASE("16 concurrent clients get the answers of sequential calls", "[router_server]") {

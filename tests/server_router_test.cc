@@ -26,6 +26,7 @@
 #include "router/station_distances.h"
 #include "server/csdb_oracle.h"
 #include "server/csdb_server.h"
+#include "tests/grpc_reflection.h"
 #include "server/csdb_stations.h"
 #include "server/router_server.h"
 #include "tests/test_data.h"
@@ -531,54 +532,8 @@ TEST_CASE("Health is SERVING and reflection lists the Router", "[router_server]"
               .ok());
   CHECK(response == std::string("\x08\x01", 2));
 
-  // grpc.reflection.v1alpha ServerReflectionRequest{list_services = ""} (field 7) on the stream.
-  grpc::GenericStub generic(r.channel);
-  grpc::CompletionQueue cq;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-  auto call = generic.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
-  void* tag = nullptr;
-  bool ok = false;
-  const auto step = [&](intptr_t expected) {
-    REQUIRE(cq.Next(&tag, &ok));
-    REQUIRE(reinterpret_cast<intptr_t>(tag) == expected);
-    return ok;
-  };
-  call->StartCall(reinterpret_cast<void*>(1));
-  REQUIRE(step(1));
-  grpc::Slice slice(std::string("\x3a\x00", 2));
-  grpc::ByteBuffer request(&slice, 1);
-  call->Write(request, reinterpret_cast<void*>(2));
-  REQUIRE(step(2));
-  grpc::ByteBuffer answer;
-  call->Read(&answer, reinterpret_cast<void*>(3));
-  REQUIRE(step(3));
-  call->WritesDone(reinterpret_cast<void*>(4));
-  REQUIRE(step(4));
-  grpc::Status status;
-  call->Finish(&status, reinterpret_cast<void*>(5));
-  step(5);
-  CHECK(status.ok());
-  cq.Shutdown();
-  while (cq.Next(&tag, &ok)) {
-  }
-  std::vector<grpc::Slice> slices;
-  REQUIRE(answer.Dump(&slices).ok());
-  std::string bytes;
-  for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
-  google::protobuf::UnknownFieldSet top;
-  REQUIRE(top.ParseFromString(bytes));
-  std::vector<std::string> services;
-  for (int i = 0; i < top.field_count(); ++i) {
-    if (top.field(i).number() != 6) continue;
-    google::protobuf::UnknownFieldSet list;
-    REQUIRE(list.ParseFromString(top.field(i).length_delimited()));
-    for (int j = 0; j < list.field_count(); ++j) {
-      google::protobuf::UnknownFieldSet entry;
-      REQUIRE(entry.ParseFromString(list.field(j).length_delimited()));
-      services.push_back(entry.field(0).length_delimited());
-    }
-  }
+  // Reflection lists the services.
+  const std::vector<std::string> services = testing::ReflectionServices(r.channel);
   CHECK(std::find(services.begin(), services.end(), "evr.router.v1.Router") != services.end());
   CHECK(std::find(services.begin(), services.end(), "grpc.health.v1.Health") != services.end());
 

@@ -1,0 +1,74 @@
+#ifndef EVROUTE_TESTS_GRPC_REFLECTION_H_
+#define EVROUTE_TESTS_GRPC_REFLECTION_H_
+
+// Lists a server's services through grpc.reflection.v1alpha with raw bytes, so that the tests
+// need neither the reflection protos nor their generated code.
+#include <google/protobuf/unknown_field_set.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace evr::testing {
+
+inline std::vector<std::string> ReflectionServices(const std::shared_ptr<grpc::Channel>& channel) {
+  // ServerReflectionRequest{list_services = ""} (field 7) on the bidirectional stream; the
+  // answer's field 6 lists the services.
+  grpc::GenericStub generic(channel);
+  grpc::CompletionQueue cq;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto call = generic.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  void* tag = nullptr;
+  bool ok = false;
+  const auto step = [&](intptr_t expected) {
+    REQUIRE(cq.Next(&tag, &ok));
+    REQUIRE(reinterpret_cast<intptr_t>(tag) == expected);
+    return ok;
+  };
+  call->StartCall(reinterpret_cast<void*>(1));
+  REQUIRE(step(1));
+  grpc::Slice slice(std::string("\x3a\x00", 2));
+  grpc::ByteBuffer request(&slice, 1);
+  call->Write(request, reinterpret_cast<void*>(2));
+  REQUIRE(step(2));
+  grpc::ByteBuffer answer;
+  call->Read(&answer, reinterpret_cast<void*>(3));
+  REQUIRE(step(3));
+  call->WritesDone(reinterpret_cast<void*>(4));
+  REQUIRE(step(4));
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(5));
+  step(5);
+  CHECK(status.ok());
+  cq.Shutdown();
+  while (cq.Next(&tag, &ok)) {
+  }
+  std::vector<grpc::Slice> slices;
+  REQUIRE(answer.Dump(&slices).ok());
+  std::string bytes;
+  for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  google::protobuf::UnknownFieldSet top;
+  REQUIRE(top.ParseFromString(bytes));
+  std::vector<std::string> services;
+  for (int i = 0; i < top.field_count(); ++i) {
+    if (top.field(i).number() != 6) continue;
+    google::protobuf::UnknownFieldSet list;
+    REQUIRE(list.ParseFromString(top.field(i).length_delimited()));
+    for (int j = 0; j < list.field_count(); ++j) {
+      google::protobuf::UnknownFieldSet entry;
+      REQUIRE(entry.ParseFromString(list.field(j).length_delimited()));
+      services.push_back(entry.field(0).length_delimited());
+    }
+  }
+  return services;
+}
+
+}  // namespace evr::testing
+
+#endif  // EVROUTE_TESTS_GRPC_REFLECTION_H_

@@ -1,6 +1,4 @@
 // csdb-server: the charging station database over gRPC.
-#include <pthread.h>
-#include <signal.h>
 
 #include <chrono>
 #include <cstdio>
@@ -14,6 +12,7 @@
 #include "router/tools/absl_fmt.h"
 #include "server/csdb_server.h"
 #include "server/csdb_stations.h"
+#include "server/termination_signals.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
@@ -105,12 +104,7 @@ int Run(int argc, char** argv) {
   }
   spdlog::set_level(spdlog::level::from_str(options->log_level));
 
-  // Signals are blocked before any thread starts, so that only sigwait below sees them (OSRM's way).
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const sigset_t signals = server::BlockTerminationSignals();
 
   absl::StatusOr<std::vector<csdb::Station>> stations =
       options->dataset.empty() ? server::LoadStationsFromFile(options->stations, options->filter)
@@ -161,8 +155,7 @@ int Run(int argc, char** argv) {
     }
   }
 
-  int signal_number = 0;
-  sigwait(&signals, &signal_number);
+  const int signal_number = server::WaitForTerminationSignal(signals);
   spdlog::info("signal {}: health NOT_SERVING, draining for up to {} s", signal_number, options->drain_s);
   (*server)->Shutdown(std::chrono::milliseconds(static_cast<int64_t>(options->drain_s * 1000)));
   if (store) {

@@ -1,6 +1,4 @@
 // router-server: Pareto routes and charging-route plans over one prepared data set, over gRPC.
-#include <pthread.h>
-#include <signal.h>
 
 #include <cstdio>
 #include <memory>
@@ -10,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "router/tools/absl_fmt.h"
 #include "server/router_server.h"
+#include "server/termination_signals.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
@@ -80,12 +79,7 @@ int Run(int argc, char** argv) {
   }
   spdlog::set_level(spdlog::level::from_str(options->log_level));
 
-  // Signals are blocked before any thread starts, so that only sigwait below sees them (OSRM's way).
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const sigset_t signals = server::BlockTerminationSignals();
 
   absl::StatusOr<std::unique_ptr<server::RouterServer>> server = server::RouterServer::Start(options->server);
   if (!server.ok()) {
@@ -112,8 +106,7 @@ int Run(int argc, char** argv) {
     }
   }
 
-  int signal_number = 0;
-  sigwait(&signals, &signal_number);
+  const int signal_number = server::WaitForTerminationSignal(signals);
   spdlog::info("signal {}: health NOT_SERVING, draining for up to {} s", signal_number, options->drain_s);
   (*server)->Shutdown(std::chrono::milliseconds(static_cast<int64_t>(options->drain_s * 1000)));
   spdlog::info("stopped cleanly");

@@ -18,14 +18,6 @@ namespace evr {
 namespace fs = std::filesystem;
 namespace {
 
-bool ReadFile(const fs::path& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  return true;
-}
 
 // A CSV with a header, read into column-name -> value maps; `required` columns must exist.
 absl::StatusOr<std::vector<std::map<std::string, std::string>>> ReadCsvTable(
@@ -246,6 +238,15 @@ std::vector<double> Penetrations(const std::vector<RunResult>& results, const st
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+bool ReadFile(const std::filesystem::path& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  out = ss.str();
+  return true;
 }
 
 }  // namespace evr

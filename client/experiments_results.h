@@ -2,6 +2,7 @@
 #define EVROUTE_CLIENT_EXPERIMENTS_RESULTS_H_
 
 #include <array>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -88,6 +89,9 @@ std::vector<const RunResult*> SelectRuns(const std::vector<RunResult>& results, 
 // The distinct penetrations of the readable runs of a strategy and statistics flag, ascending.
 std::vector<double> Penetrations(const std::vector<RunResult>& results, const std::string& strategy,
                                  bool statistics);
+
+// The whole file into `out`; false when it cannot be opened.
+bool ReadFile(const std::filesystem::path& path, std::string& out);
 
 }  // namespace evr
 

@@ -12,7 +12,7 @@
 
 #include "proto/csdb.grpc.pb.h"
 #include "server/csdb_server.h"
-#include "tests/grpc_reflection.h"
+#include "tests/grpc_raw_calls.h"
 
 namespace evr::server {
 namespace {
@@ -82,29 +82,8 @@ struct Fixture {
     return resp.estimates(0).wait();
   }
 
-  // A unary call by method name with hand-encoded bytes (for services whose .proto we do not ship).
   grpc::Status RawUnary(const std::string& method, const std::string& request, std::string* response) {
-    grpc::GenericStub generic(channel);
-    grpc::CompletionQueue cq;
-    auto ctx = Ctx();
-    grpc::Slice slice(request);
-    grpc::ByteBuffer req_buf(&slice, 1), resp_buf;
-    auto call = generic.PrepareUnaryCall(ctx.get(), method, req_buf, &cq);
-    call->StartCall();
-    grpc::Status status;
-    call->Finish(&resp_buf, &status, reinterpret_cast<void*>(1));
-    void* tag = nullptr;
-    bool ok = false;
-    REQUIRE(cq.Next(&tag, &ok));
-    std::vector<grpc::Slice> slices;
-    if (status.ok()) {
-      (void)resp_buf.Dump(&slices);
-      for (const auto& s : slices) response->append(reinterpret_cast<const char*>(s.begin()), s.size());
-    }
-    cq.Shutdown();
-    while (cq.Next(&tag, &ok)) {
-    }
-    return status;
+    return testing::RawUnary(channel, method, request, response);
   }
 };
 

@@ -26,7 +26,7 @@
 #include "router/station_distances.h"
 #include "server/csdb_oracle.h"
 #include "server/csdb_server.h"
-#include "tests/grpc_reflection.h"
+#include "tests/grpc_raw_calls.h"
 #include "server/csdb_stations.h"
 #include "server/router_server.h"
 #include "tests/test_data.h"
@@ -495,39 +495,13 @@ TEST_CASE("Bad requests get the documented status codes", "[router_server]") {
   CHECK(Code(r, req) == grpc::StatusCode::OK);
 }
 
-// A unary call by method name with hand-encoded bytes (for services whose stubs are not shipped).
-grpc::Status RawUnary(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
-                      const std::string& request, std::string* response) {
-  grpc::GenericStub generic(channel);
-  grpc::CompletionQueue cq;
-  auto ctx = Ctx();
-  grpc::Slice slice(request);
-  grpc::ByteBuffer req_buf(&slice, 1), resp_buf;
-  auto call = generic.PrepareUnaryCall(ctx.get(), method, req_buf, &cq);
-  call->StartCall();
-  grpc::Status status;
-  call->Finish(&resp_buf, &status, reinterpret_cast<void*>(1));
-  void* tag = nullptr;
-  bool ok = false;
-  REQUIRE(cq.Next(&tag, &ok));
-  std::vector<grpc::Slice> slices;
-  if (status.ok()) {
-    (void)resp_buf.Dump(&slices);
-    for (const auto& s : slices) response->append(reinterpret_cast<const char*>(s.begin()), s.size());
-  }
-  cq.Shutdown();
-  while (cq.Next(&tag, &ok)) {
-  }
-  return status;
-}
-
 TEST_CASE("Health is SERVING and reflection lists the Router", "[router_server]") {
   EVR_REQUIRE_DATASET(path, "heidelberg");
   Router r(path);
   // grpc.health.v1.HealthCheckRequest{service}: field 1, length-delimited; answer status = 1.
   const std::string service = "evr.router.v1.Router";
   std::string response;
-  REQUIRE(RawUnary(r.channel, "/grpc.health.v1.Health/Check",
+  REQUIRE(testing::RawUnary(r.channel, "/grpc.health.v1.Health/Check",
                    std::string("\x0a", 1) + static_cast<char>(service.size()) + service, &response)
               .ok());
   CHECK(response == std::string("\x08\x01", 2));

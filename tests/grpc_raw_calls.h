@@ -1,8 +1,8 @@
-#ifndef EVROUTE_TESTS_GRPC_REFLECTION_H_
-#define EVROUTE_TESTS_GRPC_REFLECTION_H_
+#ifndef EVROUTE_TESTS_GRPC_RAW_CALLS_H_
+#define EVROUTE_TESTS_GRPC_RAW_CALLS_H_
 
-// Lists a server's services through grpc.reflection.v1alpha with raw bytes, so that the tests
-// need neither the reflection protos nor their generated code.
+// Calls by method name with hand-encoded bytes, for the services whose .proto we do not ship
+// (grpc.health.v1, grpc.reflection.v1alpha): the tests need no generated code for them.
 #include <google/protobuf/unknown_field_set.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
@@ -16,6 +16,34 @@
 
 namespace evr::testing {
 
+// A unary call under a 10 s deadline; `response` gets the answer's bytes when the status is ok.
+inline grpc::Status RawUnary(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
+                             const std::string& request, std::string* response) {
+  grpc::GenericStub generic(channel);
+  grpc::CompletionQueue cq;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  grpc::Slice slice(request);
+  grpc::ByteBuffer req_buf(&slice, 1), resp_buf;
+  auto call = generic.PrepareUnaryCall(&ctx, method, req_buf, &cq);
+  call->StartCall();
+  grpc::Status status;
+  call->Finish(&resp_buf, &status, reinterpret_cast<void*>(1));
+  void* tag = nullptr;
+  bool ok = false;
+  REQUIRE(cq.Next(&tag, &ok));
+  std::vector<grpc::Slice> slices;
+  if (status.ok()) {
+    (void)resp_buf.Dump(&slices);
+    for (const auto& s : slices) response->append(reinterpret_cast<const char*>(s.begin()), s.size());
+  }
+  cq.Shutdown();
+  while (cq.Next(&tag, &ok)) {
+  }
+  return status;
+}
+
+// The services a server lists through reflection.
 inline std::vector<std::string> ReflectionServices(const std::shared_ptr<grpc::Channel>& channel) {
   // ServerReflectionRequest{list_services = ""} (field 7) on the bidirectional stream; the
   // answer's field 6 lists the services.
@@ -71,4 +99,4 @@ inline std::vector<std::string> ReflectionServices(const std::shared_ptr<grpc::C
 
 }  // namespace evr::testing
 
-#endif  // EVROUTE_TESTS_GRPC_REFLECTION_H_
+#endif  // EVROUTE_TESTS_GRPC_RAW_CALLS_H_

@@ -19,74 +19,64 @@ constexpr double kVoltSlope =
 //   CV:  alpha = k / 0.2, beta = -k / 0.2            (p = p_max * (1 - soc) / 0.2)
 // with k = p_max / (3600 * capacity), the SOC per second at p_max. For beta != 0 the fixed point
 // s* = -alpha / beta (-7.6 for CC, 1 for CV) gives soc_n = s* + (soc_0 - s*) * (1 + beta)^n.
-struct Phase {
-  double alpha;
-  double beta;
+ChargingPhase MakePhase(double alpha, double beta) { return {alpha, beta, std::log1p(beta)}; }
 
-  double Step(double soc) const { return alpha + beta * soc; }
+double Step(const ChargingPhase& p, double soc) { return p.alpha + p.beta * soc; }
 
-  // SOC after n whole seconds from `soc` (n a non-negative integer held in a double).
-  double After(double soc, double n) const {
-    if (n == 0) return soc;
-    if (beta == 0) return soc + n * alpha;
-    const double fixed = -alpha / beta;
-    return fixed + (soc - fixed) * std::exp(n * std::log1p(beta));
+// SOC after n whole seconds from `soc` (n a non-negative integer held in a double).
+double After(const ChargingPhase& p, double soc, double n) {
+  if (n == 0) return soc;
+  if (p.beta == 0) return soc + n * p.alpha;
+  const double fixed = -p.alpha / p.beta;
+  return fixed + (soc - fixed) * std::exp(n * p.log_q);
+}
+
+// The largest n >= 0 with After(soc, n) < target, for soc < target (the last second that still
+// starts below the target), and After(soc, n) in *at. A closed-form estimate, then corrected
+// against After itself so that rounding in log/exp cannot make the two disagree.
+double LastBelow(const ChargingPhase& p, double soc, double target, double* at) {
+  *at = soc;
+  if (p.beta <= -1) return 0;  // one second overshoots SOC 1: only when p_max / capacity > 720 /h
+  double estimate = 0;
+  if (p.beta == 0) {
+    estimate = (target - soc) / p.alpha;
+  } else {
+    const double fixed = -p.alpha / p.beta;
+    estimate = std::log((target - fixed) / (soc - fixed)) / p.log_q;
   }
-
-  // The largest n >= 0 with After(soc, n) < target, for soc < target (the last second that still
-  // starts below the target). A closed-form estimate, then corrected against After itself so that
-  // rounding in log/exp cannot make the two disagree.
-  double LastBelow(double soc, double target) const {
-    if (beta <= -1) return 0;  // one second overshoots SOC 1: only when p_max / capacity > 720 /h
-    double estimate = 0;
-    if (beta == 0) {
-      estimate = (target - soc) / alpha;
-    } else {
-      const double fixed = -alpha / beta;
-      estimate = std::log((target - fixed) / (soc - fixed)) / std::log1p(beta);
-    }
-    double n = std::max(0.0, std::ceil(estimate) - 1);
-    for (int i = 0; i < 8 && n > 0 && After(soc, n) >= target; ++i) n -= 1;
-    for (int i = 0; i < 8 && After(soc, n + 1) < target; ++i) n += 1;
-    return n;
+  double n = std::max(0.0, std::ceil(estimate) - 1);
+  double s = After(p, soc, n);
+  for (int i = 0; i < 8 && n > 0 && s >= target; ++i) s = After(p, soc, n -= 1);
+  for (int i = 0; i < 8; ++i) {
+    const double next = After(p, soc, n + 1);
+    if (next >= target) break;
+    n += 1;
+    s = next;
   }
+  *at = s;
+  return n;
+}
 
-  // Seconds from soc to target when the target is reached within this phase; the partial last
-  // second is charged at that second's power.
-  double TimeTo(double soc, double target) const {
-    const double n = LastBelow(soc, target);
-    const double s = After(soc, n);
-    return n + (target - s) / Step(s);
-  }
+// Seconds from soc to target when the target is reached within this phase; the partial last
+// second is charged at that second's power.
+double TimeTo(const ChargingPhase& p, double soc, double target) {
+  double s = 0;
+  const double n = LastBelow(p, soc, target, &s);
+  return n + (target - s) / Step(p, s);
+}
 
-  // SOC after t seconds within this phase.
-  double SocAt(double soc, double t) const {
-    const double n = std::floor(t);
-    const double s = After(soc, n);
-    return s + (t - n) * Step(s);
-  }
-};
+// SOC after t seconds within this phase.
+double SocAt(const ChargingPhase& p, double soc, double t) {
+  const double n = std::floor(t);
+  const double s = After(p, soc, n);
+  return s + (t - n) * Step(p, s);
+}
 
 }  // namespace
 
 absl::StatusOr<ChargingModel> ChargingModel::Create(const Vehicle& vehicle) {
   if (absl::Status s = ValidateVehicle(vehicle); !s.ok()) return s;
   return ChargingModel(vehicle.battery_kwh, vehicle.max_charge_kw, vehicle.protocol, vehicle.end_soc);
-}
-
-double ChargingModel::ChargeKw(double station_kw) const { return std::min(station_kw, max_charge_kw_); }
-
-double ChargingModel::PowerAt(double soc, double station_kw) const {
-  const double p_max = ChargeKw(station_kw);
-  if (!(p_max > 0) || !std::isfinite(p_max)) return 0;
-  soc = std::clamp(soc, 0.0, 1.0);
-  if (soc >= end_soc_) return 0;
-  const double i_max = p_max / kHighVolts;
-  const bool constant_phase = soc < kPhaseSwitchSoc;
-  const double u = constant_phase ? kLowVolts + soc / kPhaseSwitchSoc * (kHighVolts - kLowVolts) : kHighVolts;
-  const double i = constant_phase ? i_max : (1 - soc) / (1 - kPhaseSwitchSoc) * i_max;
-  if (protocol_ == ChargingProtocol::kCpCv && constant_phase) return p_max;
-  return u * i;
 }
 
 double ChargingModel::SocWherePowerFallsTo(double kw, double station_kw) const {
@@ -96,65 +86,67 @@ double ChargingModel::SocWherePowerFallsTo(double kw, double station_kw) const {
   return std::clamp(soc, kPhaseSwitchSoc, end_soc_);
 }
 
-namespace {
-
-struct Phases {
-  Phase first;  // below the switch: CP or CC
-  Phase cv;     // from the switch on
-};
-
-Phases PhasesFor(ChargingProtocol protocol, double k) {
-  Phases p{};
-  if (protocol == ChargingProtocol::kCpCv) {
-    p.first = {k, 0};
+ChargingCurve ChargingModel::Curve(double station_kw) const {
+  ChargingCurve c;
+  c.end_soc_ = end_soc_;
+  const double p_max = ChargeKw(station_kw);
+  c.can_charge_ = p_max > 0 && std::isfinite(p_max);
+  if (!c.can_charge_) return c;
+  const double k = p_max / (kSecondsPerHour * battery_kwh_);
+  if (protocol_ == ChargingProtocol::kCpCv) {
+    c.first_ = MakePhase(k, 0);
   } else {
-    p.first = {k * ChargingModel::kLowVolts / ChargingModel::kHighVolts, k * kVoltSlope / ChargingModel::kHighVolts};
+    c.first_ = MakePhase(k * kLowVolts / kHighVolts, k * kVoltSlope / kHighVolts);
   }
-  const double lambda = k / (1 - ChargingModel::kPhaseSwitchSoc);
-  p.cv = {lambda, -lambda};
-  return p;
+  const double lambda = k / (1 - kPhaseSwitchSoc);
+  c.cv_ = MakePhase(lambda, -lambda);
+  return c;
 }
 
-}  // namespace
-
 double ChargingModel::SecondsToCharge(double soc_from, double soc_to, double station_kw) const {
+  return Curve(station_kw).SecondsToCharge(soc_from, soc_to);
+}
+
+double ChargingModel::SocAfter(double soc_from, double seconds, double station_kw) const {
+  return Curve(station_kw).SocAfter(soc_from, seconds);
+}
+
+double ChargingCurve::SecondsToCharge(double soc_from, double soc_to) const {
   if (std::isnan(soc_from) || std::isnan(soc_to)) return kInf;
   const double a = std::clamp(soc_from, 0.0, 1.0);
   const double b = std::min(soc_to, end_soc_);
   if (b <= a) return 0;
-  const double p_max = ChargeKw(station_kw);
-  if (!(p_max > 0) || !std::isfinite(p_max)) return kInf;
-  const Phases phases = PhasesFor(protocol_, p_max / (kSecondsPerHour * battery_kwh_));
-  if (a >= kPhaseSwitchSoc) return phases.cv.TimeTo(a, b);
+  if (!can_charge_) return kInf;
+  if (a >= ChargingModel::kPhaseSwitchSoc) return TimeTo(cv_, a, b);
   // Seconds spent below the switch, and the SOC the crossing second ends at.
-  const double n1 = phases.first.LastBelow(a, kPhaseSwitchSoc) + 1;
-  const double s1 = phases.first.After(a, n1);
-  if (b <= s1) return phases.first.TimeTo(a, b);
-  return n1 + phases.cv.TimeTo(s1, b);
+  double below = 0;
+  const double n1 = LastBelow(first_, a, ChargingModel::kPhaseSwitchSoc, &below) + 1;
+  const double s1 = After(first_, a, n1);
+  if (b <= s1) return TimeTo(first_, a, b);
+  return n1 + TimeTo(cv_, s1, b);
 }
 
-double ChargingModel::SocAfter(double soc_from, double seconds, double station_kw) const {
+double ChargingCurve::SocAfter(double soc_from, double seconds) const {
   if (std::isnan(soc_from)) return soc_from;
   double a = std::clamp(soc_from, 0.0, 1.0);
   if (!(seconds > 0) || a >= end_soc_) return a;
-  const double p_max = ChargeKw(station_kw);
-  if (!(p_max > 0) || !std::isfinite(p_max)) return a;
+  if (!can_charge_) return a;
   if (seconds == kInf) return end_soc_;
-  const Phases phases = PhasesFor(protocol_, p_max / (kSecondsPerHour * battery_kwh_));
   double t = seconds;
-  if (a < kPhaseSwitchSoc) {
-    const double n1 = phases.first.LastBelow(a, kPhaseSwitchSoc) + 1;
-    const double s1 = phases.first.After(a, n1);
+  if (a < ChargingModel::kPhaseSwitchSoc) {
+    double below = 0;
+    const double n1 = LastBelow(first_, a, ChargingModel::kPhaseSwitchSoc, &below) + 1;
+    const double s1 = After(first_, a, n1);
     if (s1 >= end_soc_) {  // charging ends below or in the crossing second
-      if (t >= phases.first.TimeTo(a, end_soc_)) return end_soc_;
-      return phases.first.SocAt(a, t);
+      if (t >= TimeTo(first_, a, end_soc_)) return end_soc_;
+      return SocAt(first_, a, t);
     }
-    if (t < n1) return phases.first.SocAt(a, t);
+    if (t < n1) return SocAt(first_, a, t);
     a = s1;
     t -= n1;
   }
-  if (t >= phases.cv.TimeTo(a, end_soc_)) return end_soc_;
-  return phases.cv.SocAt(a, t);
+  if (t >= TimeTo(cv_, a, end_soc_)) return end_soc_;
+  return SocAt(cv_, a, t);
 }
 
 double ReferenceSecondsToCharge(const ChargingModel& model, double soc_from, double soc_to, double station_kw) {

@@ -1,6 +1,9 @@
 #ifndef EVROUTE_ROUTER_CHARGING_MODEL_H_
 #define EVROUTE_ROUTER_CHARGING_MODEL_H_
 
+#include <algorithm>
+#include <cmath>
+
 #include "absl/status/statusor.h"
 #include "router/vehicle.h"
 
@@ -41,6 +44,8 @@ namespace evr {
 //     this car: SecondsToCharge = +infinity (a planner's min never picks it), SocAfter = soc_from,
 //     PowerAt = 0. NaN SOCs give +infinity from SecondsToCharge and NaN from SocAfter.
 //   - seconds <= 0 or NaN: SocAfter = soc_from. SocAfter never exceeds max(soc_from, end_soc).
+class ChargingCurve;
+
 class ChargingModel {
  public:
   static constexpr double kPhaseSwitchSoc = 0.8;
@@ -52,9 +57,21 @@ class ChargingModel {
   static absl::StatusOr<ChargingModel> Create(const Vehicle& vehicle);
 
   // p_max: min(station_kw, the car's max_charge_kw), in kW.
-  double ChargeKw(double station_kw) const;
-  // Power into the battery at `soc` (kW), by the formulas above; 0 once soc >= end_soc.
-  double PowerAt(double soc, double station_kw) const;
+  double ChargeKw(double station_kw) const { return std::min(station_kw, max_charge_kw_); }
+  // Power into the battery at `soc` (kW), by the formulas above; 0 once soc >= end_soc. Inline:
+  // the planner asks for every station in range.
+  double PowerAt(double soc, double station_kw) const {
+    const double p_max = ChargeKw(station_kw);
+    if (!(p_max > 0) || !std::isfinite(p_max)) return 0;
+    soc = std::clamp(soc, 0.0, 1.0);
+    if (soc >= end_soc_) return 0;
+    const double i_max = p_max / kHighVolts;
+    const bool constant_phase = soc < kPhaseSwitchSoc;
+    const double u = constant_phase ? kLowVolts + soc / kPhaseSwitchSoc * (kHighVolts - kLowVolts) : kHighVolts;
+    const double i = constant_phase ? i_max : (1 - soc) / (1 - kPhaseSwitchSoc) * i_max;
+    if (protocol_ == ChargingProtocol::kCpCv && constant_phase) return p_max;
+    return u * i;
+  }
   // Seconds to charge from soc_from to soc_to at a station of `station_kw` kW (fast path).
   double SecondsToCharge(double soc_from, double soc_to, double station_kw) const;
   // SOC after charging `seconds` from soc_from (fast path); the inverse of SecondsToCharge.
@@ -66,6 +83,9 @@ class ChargingModel {
   double SecondsToFull(double soc_from, double station_kw) const {
     return SecondsToCharge(soc_from, end_soc_, station_kw);
   }
+  // The model at one station's power, for many questions at that power (the planner's inner
+  // loop): the same results as the calls above, without recomputing per-power constants.
+  ChargingCurve Curve(double station_kw) const;
 
   double battery_kwh() const { return battery_kwh_; }
   double max_charge_kw() const { return max_charge_kw_; }
@@ -80,6 +100,31 @@ class ChargingModel {
   double max_charge_kw_;
   ChargingProtocol protocol_;
   double end_soc_;
+};
+
+// One phase of the per-second recurrence: each second soc += alpha + beta * soc (see .cc).
+struct ChargingPhase {
+  double alpha = 0;
+  double beta = 0;
+  double log_q = 0;  // log1p(beta)
+};
+
+class ChargingCurve {
+ public:
+  ChargingCurve() = default;
+  // Seconds from soc_from to soc_to; as ChargingModel::SecondsToCharge at this power.
+  double SecondsToCharge(double soc_from, double soc_to) const;
+  double SecondsToFull(double soc_from) const { return SecondsToCharge(soc_from, end_soc_); }
+  double SocAfter(double soc_from, double seconds) const;
+  // False when the station cannot charge this car (SecondsToCharge is then +infinity).
+  bool can_charge() const { return can_charge_; }
+
+ private:
+  friend class ChargingModel;
+  double end_soc_ = 0;
+  bool can_charge_ = false;
+  ChargingPhase first_;  // below the switch: CP or CC
+  ChargingPhase cv_;     // from the switch on
 };
 
 // The reference: the paper's per-second loop, written out step by step from PowerAt (slow: one

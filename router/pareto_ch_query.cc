@@ -294,7 +294,9 @@ std::vector<Cost> CombineTrees(const SearchTreeView& forward, const SearchTreeVi
     Cost cost;
     uint32_t f, b;
   };
-  std::vector<Sum> sums;
+  // A planner combines trees thousands of times per plan: keep the buffer per thread.
+  thread_local std::vector<Sum> sums;
+  sums.clear();
   size_t i = 0, j = 0;
   while (i < forward.node_rank.size() && j < backward.node_rank.size()) {
     if (forward.node_rank[i] < backward.node_rank[j]) {

@@ -76,6 +76,54 @@ std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint
   return MergeLevels(std::move(routes));
 }
 
+std::vector<SearchTree> ParetoRouter::ForwardTrees(uint32_t source, uint64_t energy_budget_mwh) {
+  std::vector<SearchTree> trees;
+  interrupted_ = absl::OkStatus();
+  for (ParetoChQuery& q : queries_) {
+    trees.push_back(q.ForwardTree(source, energy_budget_mwh));
+    if (!q.interrupted().ok()) {
+      interrupted_ = q.interrupted();
+      return {};
+    }
+  }
+  return trees;
+}
+
+std::vector<SearchTree> ParetoRouter::BackwardTrees(uint32_t target, uint64_t energy_budget_mwh) {
+  std::vector<SearchTree> trees;
+  interrupted_ = absl::OkStatus();
+  for (ParetoChQuery& q : queries_) {
+    trees.push_back(q.BackwardTree(target, energy_budget_mwh));
+    if (!q.interrupted().ok()) {
+      interrupted_ = q.interrupted();
+      return {};
+    }
+  }
+  return trees;
+}
+
+std::vector<ParetoRoute> ParetoRouter::RoutesFromTrees(std::span<const SearchTree> forward, uint32_t to_station,
+                                                       uint64_t energy_budget_mwh) const {
+  std::vector<ParetoRoute> routes;
+  for (uint32_t level = 0; level < forward.size() && level < data_.trees.size(); ++level) {
+    for (const Cost& c : CombineTrees(View(forward[level]), data_.trees[level].Backward(to_station), energy_budget_mwh)) {
+      routes.push_back({c, level, {}});
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
+std::vector<ParetoRoute> ParetoRouter::RoutesToTrees(uint32_t from_station, std::span<const SearchTree> backward,
+                                                     uint64_t energy_budget_mwh) const {
+  std::vector<ParetoRoute> routes;
+  for (uint32_t level = 0; level < backward.size() && level < data_.trees.size(); ++level) {
+    for (const Cost& c : CombineTrees(data_.trees[level].Forward(from_station), View(backward[level]), energy_budget_mwh)) {
+      routes.push_back({c, level, {}});
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
 std::vector<ParetoRoute> ReferenceParetoRoutes(std::span<const LevelNetwork> levels, uint32_t source, uint32_t target,
                                                uint64_t energy_budget_mwh) {
   std::vector<ParetoRoute> routes;

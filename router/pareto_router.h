@@ -33,6 +33,16 @@ class ParetoRouter {
   // Between two stations, from their precomputed trees (needs trees in the data set).
   std::vector<ParetoRoute> StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths = false);
 
+  // For many queries with one end fixed (a planner's origin or destination): that end's search
+  // trees, one per speed level, and the routes between them and a station's precomputed trees.
+  // The same routes as Routes(), without searching from the fixed end each time.
+  std::vector<SearchTree> ForwardTrees(uint32_t source, uint64_t energy_budget_mwh);
+  std::vector<SearchTree> BackwardTrees(uint32_t target, uint64_t energy_budget_mwh);
+  std::vector<ParetoRoute> RoutesFromTrees(std::span<const SearchTree> forward, uint32_t to_station,
+                                           uint64_t energy_budget_mwh) const;
+  std::vector<ParetoRoute> RoutesToTrees(uint32_t from_station, std::span<const SearchTree> backward,
+                                         uint64_t energy_budget_mwh) const;
+
   uint32_t level_count() const { return static_cast<uint32_t>(levels_.size()); }
 
   // Polled inside Routes(); after a stop, Routes() returns nothing and interrupted() says why

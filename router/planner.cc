@@ -65,6 +65,11 @@ struct Planner::Context {
   };
   std::vector<Label> labels;
   std::vector<double> heuristic_s;  // CH driving time to the destination
+  // The origin's forward and the destination's backward search trees (per speed level), made on
+  // first use: every origin -> station and station -> destination edge combines one of them with
+  // the station's precomputed tree. Budget 0: not made yet.
+  std::vector<SearchTree> origin_trees, destination_trees;
+  uint64_t origin_trees_budget = 0, destination_trees_budget = 0;
 
   uint32_t origin() const { return station_count; }
   uint32_t destination() const { return station_count + 1; }
@@ -75,6 +80,13 @@ Planner::Planner(const RoutingData& data, std::shared_ptr<const StationDistances
       station_nodes_(data.network.station_node.begin(), data.network.station_node.end()),
       distances_(distances != nullptr ? std::move(distances) : StationDistances::Build(data)) {
   const RoadNetworkView& n = data_.network;
+  distinct_kw_.assign(n.station_max_kw.begin(), n.station_max_kw.end());
+  std::sort(distinct_kw_.begin(), distinct_kw_.end());
+  distinct_kw_.erase(std::unique(distinct_kw_.begin(), distinct_kw_.end()), distinct_kw_.end());
+  for (double kw : n.station_max_kw) {
+    station_kw_index_.push_back(static_cast<uint32_t>(
+        std::lower_bound(distinct_kw_.begin(), distinct_kw_.end(), kw) - distinct_kw_.begin()));
+  }
   dist_.assign(n.node_count(), kInfDistance);
   const uint32_t arcs = static_cast<uint32_t>(n.head.size());
   arc_time_.assign(arcs, kInfDistance);
@@ -131,9 +143,27 @@ std::vector<ParetoRoute> Planner::EdgeRoutes(Context& ctx, uint32_t from, uint32
     return g < ctx.station_count ? station_nodes_[g] : g == ctx.origin() ? ctx.origin_node : ctx.request.destination;
   };
   std::vector<ParetoRoute> routes;
-  if (from < ctx.station_count && to < ctx.station_count && !data_.trees.empty() &&
-      data_.trees[0].budget() >= budget_mwh) {
+  const bool station_trees = !data_.trees.empty() && data_.trees[0].budget() >= budget_mwh;
+  const auto made = [&](std::vector<SearchTree>& trees, uint64_t& made_budget, bool forward, uint32_t node) {
+    if (made_budget < budget_mwh) {
+      // A larger budget's trees hold every route of a smaller one; CombineTrees cuts at the budget.
+      trees = forward ? router_.ForwardTrees(node, budget_mwh) : router_.BackwardTrees(node, budget_mwh);
+      if (!router_.interrupted().ok()) {
+        ctx.interrupted = router_.interrupted();
+        return false;
+      }
+      made_budget = budget_mwh;
+    }
+    return true;
+  };
+  if (from < ctx.station_count && to < ctx.station_count && station_trees) {
     routes = router_.StationRoutes(from, to, with_paths);
+  } else if (from == ctx.origin() && to < ctx.station_count && station_trees && !with_paths) {
+    if (!made(ctx.origin_trees, ctx.origin_trees_budget, true, ctx.origin_node)) return {};
+    routes = router_.RoutesFromTrees(ctx.origin_trees, to, budget_mwh);
+  } else if (from < ctx.station_count && to == ctx.destination() && station_trees && !with_paths) {
+    if (!made(ctx.destination_trees, ctx.destination_trees_budget, false, ctx.request.destination)) return {};
+    routes = router_.RoutesToTrees(from, ctx.destination_trees, budget_mwh);
   } else {
     routes = router_.Routes(node_of(from), node_of(to), budget_mwh, 0, with_paths);
     if (!router_.interrupted().ok()) ctx.interrupted = router_.interrupted();
@@ -161,7 +191,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   absl::StatusOr<ChargingModel> model = ChargingModel::Create(request.vehicle);
   if (!model.ok()) return model.status();
   const Vehicle& car = request.vehicle;
-  Context ctx{request, oracle, *model, station_count, {}, 0, {}, {}, {}};
+  Context ctx{request, oracle, *model, station_count, {}, 0, {}, {}, {}, {}, {}, 0, 0};
   ctx.origin_node = request.origin_station.has_value() ? station_nodes_[*request.origin_station] : request.origin;
   const auto excluded = [&](uint32_t w) { return !request.station_excluded.empty() && request.station_excluded[w]; };
   router_.set_interrupt(request.interrupt);
@@ -239,11 +269,19 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   start.g = 0;
   start.arrival_s = request.departure_s;
   start.soc_in = car.initial_soc;
-  // Open-list entries: (key, node, kNone) for an exact label, (key, node, parent) for a lazy
-  // estimate of the edge parent -> node that still needs its exact Pareto evaluation.
-  using Entry = std::tuple<double, uint32_t, uint32_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  open.push({ctx.heuristic_s[ctx.origin()], ctx.origin(), kNone});
+  using Kind = PlannerOpenList::Kind;
+  PlannerOpenList& open = open_;
+  open.Reset(ctx.station_count + 2);
+  std::vector<PlannerOpenList::Member> pending, bounds;
+  // A remote oracle pays per call: evaluate that many lazy edges from the top of the open list
+  // with one call. Evaluating an edge early never settles a label too soon, since every exact
+  // entry it adds has a key no smaller than its estimate's, which was on top.
+  const size_t lazy_batch = std::max<size_t>(1, oracle.PreferredBatch());
+  // With one edge per call, estimates first go on the open list as bounds (`add_bound`) and meet
+  // the charging model and the oracle only if they come to the top: most never do. Batched
+  // oracles weigh estimates at once, so that their calls stay one per batch.
+  const bool defer = lazy_batch == 1 && request.defer_estimates;
+  open.PushExact(ctx.heuristic_s[ctx.origin()], ctx.origin());
   if (request.origin_station.has_value() && !excluded(*request.origin_station) &&
       ctx.heuristic_s[*request.origin_station] != kInf) {
     // Standing at a station: stopping here is a start of its own, after the wait for now.
@@ -258,7 +296,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     ls.g = ls.wait_s;
     ls.arrival_s = request.departure_s;
     ls.soc_in = car.initial_soc;
-    open.push({ls.g + ctx.heuristic_s[s0], s0, kNone});
+    open.PushExact(ls.g + ctx.heuristic_s[s0], s0);
   }
   uint32_t reached_stations = 0;
   double max_soc_anywhere = std::max(car.initial_soc, car.end_soc);
@@ -289,55 +327,97 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     ParetoRoute route;
     double g_ready, soc_out, charge_s, arrival_s, soc_at_next;
     bool estimate;
+    double limit;  // an estimate counts only below this g: the head's label when it was made
   };
   std::vector<Candidate> candidates;
+  // The charging curve of every distinct station power, for this vehicle.
+  std::vector<ChargingCurve>& curves = curves_;
+  curves.clear();
+  for (double kw : distinct_kw_) curves.push_back(model->Curve(kw));
+  const auto curve = [&](uint32_t station) -> const ChargingCurve& { return curves[station_kw_index_[station]]; };
   std::vector<WaitQuery> queries;
   std::vector<double> waits;
-  using Edges = std::vector<std::pair<uint32_t, std::vector<ParetoRoute>>>;
 
-  // Weighs every route of every edge of one expansion; `flush` then asks the oracle once for all
-  // that were collected and keeps, per head, the best. Exact edges update the head's label;
-  // estimates only go on the open list.
-  const auto collect = [&](const Expansion& e, Edges& edges, bool estimate) {
-    for (auto& [w, routes] : edges) {
-      if (routes.empty()) continue;
-      if (request.strategy == Strategy::kFastest) routes.resize(1);
-      if (request.strategy == Strategy::kEconomic) routes.erase(routes.begin(), routes.end() - 1);
-      const bool next_is_station = w < ctx.station_count;
-      const double next_kw = next_is_station ? model->ChargeKw(data_.network.station_max_kw[w]) : 0;
-      for (ParetoRoute& r : routes) {
-        ++ctx.stats.routes_considered;
-        const double used = Kwh(r.cost.energy_mwh) / cap;
-        const double need = car.reserve_soc + used + kSocSlack;
-        double target = std::max(e.soc_in, need);
-        if (target > e.max_soc + kSocSlack) continue;
-        if (e.at_station) {
-          switch (request.strategy) {
-            case Strategy::kMinCharge: break;
-            case Strategy::kCharge80: target = std::max(target, 0.8); break;
-            case Strategy::kFullCharge: target = std::max(target, car.end_soc); break;
-            case Strategy::kAdaptive:
-            case Strategy::kFastest:
-            case Strategy::kEconomic:
-              // Keep charging while the next station would charge slower than this one does now.
-              if (next_is_station && model->PowerAt(target, e.station_kw) > next_kw) {
-                const double lo = std::max(target, ChargingModel::kPhaseSwitchSoc);
-                target = model->PowerAt(lo, e.station_kw) <= next_kw
-                             ? lo
-                             : std::max(lo, model->SocWherePowerFallsTo(next_kw, e.station_kw));
-              }
-              break;
+  // What to charge to at e.u before driving a route that uses `used` of the battery to w, by the
+  // strategy; NaN when the route does not fit.
+  const auto charge_target = [&](const Expansion& e, uint32_t w, double used) {
+    const double need = car.reserve_soc + used + kSocSlack;
+    double target = std::max(e.soc_in, need);
+    if (target > e.max_soc + kSocSlack) return std::numeric_limits<double>::quiet_NaN();
+    if (!e.at_station) return target;
+    switch (request.strategy) {
+      case Strategy::kMinCharge: break;
+      case Strategy::kCharge80: target = std::max(target, 0.8); break;
+      case Strategy::kFullCharge: target = std::max(target, car.end_soc); break;
+      case Strategy::kAdaptive:
+      case Strategy::kFastest:
+      case Strategy::kEconomic:
+        // Keep charging while the next station would charge slower than this one does now.
+        if (w < ctx.station_count) {
+          const double next_kw = model->ChargeKw(data_.network.station_max_kw[w]);
+          if (model->PowerAt(target, e.station_kw) > next_kw) {
+            const double lo = std::max(target, ChargingModel::kPhaseSwitchSoc);
+            target = model->PowerAt(lo, e.station_kw) <= next_kw
+                         ? lo
+                         : std::max(lo, model->SocWherePowerFallsTo(next_kw, e.station_kw));
           }
-          target = std::min(target, e.max_soc);
         }
-        const double charge_s = e.at_station ? model->SecondsToCharge(e.soc_in, target, e.station_kw) : 0;
-        if (!std::isfinite(charge_s)) continue;
-        const double arrival = e.ready_s + charge_s + Seconds(r.cost.time_ms);
-        candidates.push_back({e.u, w, std::move(r), e.ready_s - request.departure_s, target, charge_s, arrival,
-                              target - used, estimate});
-        if (next_is_station) queries.push_back({w, arrival});
-      }
+        break;
     }
+    return std::min(target, e.max_soc);
+  };
+
+  // Weighs every route of one edge e.u -> w; after all edges of one expansion, `flush` asks the
+  // oracle once for all that were collected and keeps, per head, the best. Exact edges update the
+  // head's label; estimates only go on the open list, if below `limit`.
+  const auto collect = [&](const Expansion& e, uint32_t w, std::span<ParetoRoute> routes, bool estimate,
+                           double limit) {
+    if (routes.empty() || ctx.labels[w].settled) return;
+    if (request.strategy == Strategy::kFastest) routes = routes.first(1);
+    if (request.strategy == Strategy::kEconomic) routes = routes.last(1);
+    const double g_ready = e.ready_s - request.departure_s;
+    for (ParetoRoute& r : routes) {
+      ++ctx.stats.routes_considered;
+      // `flush` keeps only weights below the limit, and the weight is at least the sum so far
+      // (the terms left are >= 0, and rounded sums are monotone): skip the charging model.
+      const double drive_s = Seconds(r.cost.time_ms);
+      if (g_ready + drive_s >= limit) continue;
+      const double used = Kwh(r.cost.energy_mwh) / cap;
+      const double target = charge_target(e, w, used);
+      if (std::isnan(target)) continue;
+      const double charge_s = e.at_station ? curve(e.u).SecondsToCharge(e.soc_in, target) : 0;
+      if (!std::isfinite(charge_s) || g_ready + charge_s + drive_s >= limit) continue;
+      const double arrival = e.ready_s + charge_s + drive_s;
+      candidates.push_back(
+          {e.u, w, std::move(r), g_ready, target, charge_s, arrival, target - used, estimate, limit});
+      if (w < ctx.station_count) queries.push_back({w, arrival});
+    }
+  };
+  // A lower bound, without the charging model, on the key `collect` and `flush` would give the
+  // estimate e.u -> w over `bound`: both charging times at the most power the station gives
+  // (the model never charges faster), shrunk by far more than their rounding. Nothing when the
+  // estimate would be dropped.
+  const auto add_bound = [&](const Expansion& e, uint32_t w, const Cost& bound) {
+    const double limit = ctx.labels[w].g;
+    const double g_ready = e.ready_s - request.departure_s;
+    const double drive_s = Seconds(bound.time_ms);
+    if (g_ready + drive_s >= limit) return;
+    const double used = Kwh(bound.energy_mwh) / cap;
+    const double target = charge_target(e, w, used);
+    if (std::isnan(target)) return;
+    constexpr double kShrink = 1 - 1e-9;
+    const auto least_seconds = [&](double from, double to, uint32_t station) {
+      const double a = std::clamp(from, 0.0, 1.0), b = std::min(to, car.end_soc);
+      if (b <= a) return 0.0;
+      const double kw = model->ChargeKw(data_.network.station_max_kw[station]);
+      if (!(kw > 0) || !std::isfinite(kw)) return kInf;
+      return (b - a) * cap * 3600 / kw * kShrink;
+    };
+    const double charge_lb = e.at_station ? least_seconds(e.soc_in, target, e.u) : 0;
+    if (!std::isfinite(charge_lb) || g_ready + charge_lb + drive_s >= limit) return;
+    double full_lb = w < ctx.station_count ? least_seconds(target - used, car.end_soc, w) : 0;
+    if (!std::isfinite(full_lb)) full_lb = 0;  // the placeholder counts 0 there
+    bounds.push_back({g_ready + charge_lb + drive_s + full_lb + ctx.heuristic_s[w], w, bound, limit});
   };
   const auto flush = [&]() {
     waits.assign(queries.size(), 0);
@@ -350,14 +430,20 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     for (Candidate& c : candidates) {
       const bool next_is_station = c.to < ctx.station_count;
       const double wait = next_is_station ? std::max(0.0, waits[q++]) : 0;
-      const double placeholder =
-          next_is_station ? model->SecondsToFull(c.soc_at_next, data_.network.station_max_kw[c.to]) : 0;
-      const double g = c.g_ready + c.charge_s + Seconds(c.route.cost.time_ms) + wait +
-                       (std::isfinite(placeholder) ? placeholder : 0);
       Context::Label& lw = ctx.labels[c.to];
-      if (lw.settled || g >= lw.g) continue;
+      const double limit = c.estimate ? c.limit : lw.g;
+      const double partial = c.g_ready + c.charge_s + Seconds(c.route.cost.time_ms) + wait;
+      if (lw.settled || partial >= limit) continue;  // the placeholder only adds
+      const double placeholder = next_is_station ? curve(c.to).SecondsToFull(c.soc_at_next) : 0;
+      const double g = partial + (std::isfinite(placeholder) ? placeholder : 0);
+      if (g >= limit) continue;
       if (c.estimate) {
-        open.push({g + ctx.heuristic_s[c.to], c.to, c.from});
+        // Estimates come only from expanding c.from, one flush per expansion.
+        if (defer) {
+          open.PushEstimate(g + ctx.heuristic_s[c.to], c.to, c.from);
+        } else {
+          pending.push_back({g + ctx.heuristic_s[c.to], c.to, {}, 0});
+        }
         continue;
       }
       lw.g = g;
@@ -368,46 +454,53 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       lw.route = std::move(c.route);
       lw.parent_soc_out = c.soc_out;
       lw.parent_charge_s = c.charge_s;
-      open.push({g + ctx.heuristic_s[c.to], c.to, kNone});
+      open.PushExact(g + ctx.heuristic_s[c.to], c.to);
     }
+    if (!pending.empty()) open.AddBatch(candidates.front().from, false, &pending);
     candidates.clear();
     queries.clear();
   };
-  // A remote oracle pays per call: evaluate that many lazy edges from the top of the open list
-  // with one call. Evaluating an edge early never settles a label too soon, since every exact
-  // entry it adds has a key no smaller than its estimate's, which was on top.
-  const size_t lazy_batch = std::max<size_t>(1, oracle.PreferredBatch());
 
-  Edges edges;
+  std::vector<ParetoRoute> exact_routes;
+  std::vector<uint64_t>& least_energy = least_energy_;
+  std::vector<uint64_t>& least_time = least_time_;
   const std::vector<bool> no_targets(node_count, false);
   std::vector<bool> is_target(node_count, false);
   while (!open.empty()) {
     if (request.interrupt != nullptr) {
       if (absl::Status status = request.interrupt->Check(); !status.ok()) return status;
     }
-    const auto [key, u, lazy_parent] = open.top();
-    open.pop();
+    const PlannerOpenList::Entry top = open.Pop();
+    const double key = top.key;
+    const uint32_t u = top.node;
     Context::Label& lu = ctx.labels[u];
     if (lu.settled) continue;
-    if (lazy_parent != kNone) {
+    if (top.kind == Kind::kBound) {
+      // Weigh the bound into its estimate, whose key is no lower.
+      ParetoRoute r{top.bound, 0, {}};
+      collect(expansion(top.parent), u, std::span<ParetoRoute>(&r, 1), true, top.limit);
+      flush();
+      continue;
+    }
+    if (top.kind == Kind::kEstimate) {
+      const uint32_t lazy_parent = top.parent;
       // A lazy estimate reached the top: evaluate its edge exactly and re-insert, together with
       // the lazy estimates right below it (up to lazy_batch).
       uint32_t head = u, parent = lazy_parent;
       for (size_t taken = 0;;) {
         const Expansion e = expansion(parent);
-        edges.clear();
-        edges.emplace_back(head, EdgeRoutes(ctx, parent, head, e.budget, false));
+        exact_routes = EdgeRoutes(ctx, parent, head, e.budget, false);
         if (!ctx.interrupted.ok()) return ctx.interrupted;
         ++ctx.stats.exact_evaluations;
-        collect(e, edges, false);
+        collect(e, head, exact_routes, false, ctx.labels[head].g);
         if (++taken >= lazy_batch) break;
-        while (!open.empty() && std::get<2>(open.top()) != kNone && ctx.labels[std::get<1>(open.top())].settled) {
-          open.pop();
+        while (!open.empty() && open.top_kind() == Kind::kEstimate && ctx.labels[open.top_node()].settled) {
+          open.Pop();
         }
-        if (open.empty() || std::get<2>(open.top()) == kNone) break;
-        head = std::get<1>(open.top());
-        parent = std::get<2>(open.top());
-        open.pop();
+        if (open.empty() || open.top_kind() != Kind::kEstimate) break;
+        const PlannerOpenList::Entry next = open.Pop();
+        head = next.node;
+        parent = next.parent;
       }
       flush();
       continue;
@@ -423,8 +516,9 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     if (u < ctx.station_count) ++reached_stations;
     const Expansion e = expansion(u);
 
-    std::vector<uint64_t> least_energy(ctx.station_count, kInfDistance);
-    std::vector<uint64_t> least_time(ctx.station_count, kInfDistance);
+    // Every branch below writes all of least_energy; least_time is read only in lazy mode.
+    least_energy.resize(ctx.station_count);
+    least_time.resize(ctx.station_count);
     uint64_t dest_energy = kInfDistance, dest_time = kInfDistance;
     if (distances_ != nullptr) {
       const auto widen = [](uint32_t d) { return d == StationDistances::kUnreachable ? kInfDistance : uint64_t{d}; };
@@ -468,16 +562,21 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       for (uint32_t w = 0; w < ctx.station_count; ++w) is_target[station_nodes_[w]] = false;
       is_target[request.destination] = false;
     }
-    edges.clear();
     if (request.lazy) {
       // Cheap estimates: the least time and the least energy of the edge as if one route had both
       // (a lower bound on both criteria).
       if (dest_energy <= e.budget && dest_time != kInfDistance) {
-        edges.emplace_back(ctx.destination(), std::vector<ParetoRoute>{{{dest_time, dest_energy}, 0, {}}});
+        if (defer) {
+          add_bound(e, ctx.destination(), {dest_time, dest_energy});
+        } else {
+          ParetoRoute bound{{dest_time, dest_energy}, 0, {}};
+          collect(e, ctx.destination(), std::span<ParetoRoute>(&bound, 1), true, ctx.labels[ctx.destination()].g);
+        }
       }
     } else {
-      edges.emplace_back(ctx.destination(), EdgeRoutes(ctx, u, ctx.destination(), e.budget, false));
+      exact_routes = EdgeRoutes(ctx, u, ctx.destination(), e.budget, false);
       ++ctx.stats.exact_evaluations;
+      collect(e, ctx.destination(), exact_routes, false, ctx.labels[ctx.destination()].g);
     }
     for (uint32_t w = 0; w < ctx.station_count; ++w) {
       if (w == u || ctx.labels[w].settled || least_energy[w] > e.budget || ctx.heuristic_s[w] == kInf ||
@@ -488,15 +587,21 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       if (request.origin_station == w) continue;
       if (request.lazy) {
         if (least_time[w] == kInfDistance) continue;
-        edges.emplace_back(w, std::vector<ParetoRoute>{{{least_time[w], least_energy[w]}, 0, {}}});
+        if (defer) {
+          add_bound(e, w, {least_time[w], least_energy[w]});
+        } else {
+          ParetoRoute bound{{least_time[w], least_energy[w]}, 0, {}};
+          collect(e, w, std::span<ParetoRoute>(&bound, 1), true, ctx.labels[w].g);
+        }
       } else {
-        edges.emplace_back(w, EdgeRoutes(ctx, u, w, e.budget, false));
+        exact_routes = EdgeRoutes(ctx, u, w, e.budget, false);
         ++ctx.stats.exact_evaluations;
+        collect(e, w, exact_routes, false, ctx.labels[w].g);
       }
     }
     if (!ctx.interrupted.ok()) return ctx.interrupted;
-    collect(e, edges, request.lazy);
     flush();
+    open.AddBatch(u, true, &bounds);
   }
 
   plan.stats = ctx.stats;

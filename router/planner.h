@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -14,6 +15,7 @@
 #include "router/contraction_hierarchy.h"
 #include "router/interrupt.h"
 #include "router/pareto_router.h"
+#include "router/planner_open_list.h"
 #include "router/routing_data.h"
 #include "router/station_distances.h"
 #include "router/vehicle.h"
@@ -66,6 +68,11 @@ struct PlanRequest {
   // The paper's lazy evaluation: edges first get a cheap estimate (least time, least energy), the
   // exact Pareto evaluation runs only when the estimate reaches the top of the open list.
   bool lazy = true;
+  // With lazy evaluation and an oracle that takes one edge per call (PreferredBatch() == 1),
+  // estimates first enter the open list as lower bounds that skip the charging model and the
+  // oracle, and are weighed only if they reach the top; most never do. The plans are the same
+  // either way (tested); false weighs every estimate when it is made.
+  bool defer_estimates = true;
   // The vehicle stands at this station (a re-plan on arrival, route update level 2): the plan may
   // charge there first, after the oracle's wait for `departure_s`, or drive on without stopping.
   // `origin` is then ignored and the station's node used.
@@ -104,7 +111,7 @@ struct PlanStats {
   uint64_t expanded = 0;         // A* nodes taken from the open list
   uint64_t pareto_queries = 0;   // Pareto route sets computed
   uint64_t exact_evaluations = 0;  // edges weighed on their Pareto sets
-  uint64_t routes_considered = 0;
+  uint64_t routes_considered = 0;  // weighed with the charging model
   uint64_t oracle_queries = 0;   // single (station, time) questions asked
   uint64_t oracle_batches = 0;
 };
@@ -160,6 +167,12 @@ class Planner {
   ContractionHierarchyQuery ch_energy_;
   std::vector<uint32_t> station_nodes_;
   std::shared_ptr<const StationDistances> distances_;
+  // Reused between plans.
+  PlannerOpenList open_;
+  std::vector<uint64_t> least_energy_, least_time_;                  // per station, of one expansion
+  std::vector<ChargingCurve> curves_;                                // per distinct station power
+  std::vector<double> distinct_kw_;        // station powers, sorted, each once
+  std::vector<uint32_t> station_kw_index_;  // station -> index into distinct_kw_
 };
 
 }  // namespace evr

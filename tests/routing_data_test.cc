@@ -130,6 +130,14 @@ void CheckRoutingData(const RoadNetwork& network, const std::vector<float>& caps
     const std::vector<ParetoRoute> routes = router.Routes(u, v, budget, 0, true);
     REQUIRE(CostsOf(routes) == CostsOf(ReferenceParetoRoutes(levels, u, v, budget)));
     for (const ParetoRoute& r : routes) REQUIRE(testing::ResumPath(n, tails, r.steps, u, v) == r.cost);
+    // One end's trees against a station's (a planner's origin and destination edges), also cut
+    // at a smaller budget than the trees were made for.
+    const std::vector<SearchTree> from_u = router.ForwardTrees(u, budget), to_v = router.BackwardTrees(v, budget);
+    for (const uint64_t cut : {budget, budget / 3}) {
+      INFO("budget " << cut);
+      REQUIRE(CostsOf(router.RoutesFromTrees(from_u, b, cut)) == CostsOf(ReferenceParetoRoutes(levels, u, t, cut)));
+      REQUIRE(CostsOf(router.RoutesToTrees(a, to_v, cut)) == CostsOf(ReferenceParetoRoutes(levels, s, v, cut)));
+    }
   }
   std::filesystem::remove(path);
 }

@@ -2,7 +2,12 @@
 // synthetic waiting oracle.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_split.h"
 
 #include "router/dataset.h"
 #include "router/planner.h"
@@ -30,6 +35,34 @@ int BenchPlanner(const std::vector<std::string>& args) {
   const std::string path = Flag(args, "--dataset", "");
   const int trips = std::stoi(Flag(args, "--trips", "200"));
   const double min_km = std::stod(Flag(args, "--min-km", "450")), max_km = std::stod(Flag(args, "--max-km", "550"));
+  // --strategies a,b: only these (default all six). --dump FILE: one line per plan (stations, times),
+  // so that a change meant to keep plans identical can be checked with diff.
+  const std::string strategy_list = Flag(args, "--strategies", "");
+  const std::string dump_path = Flag(args, "--dump", "");
+  std::vector<Strategy> strategies;
+  for (Strategy s : {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80, Strategy::kFullCharge,
+                     Strategy::kFastest, Strategy::kEconomic}) {
+    if (strategy_list.empty()) {
+      strategies.push_back(s);
+      continue;
+    }
+    for (absl::string_view name : absl::StrSplit(strategy_list, ',')) {
+      if (name == StrategyName(s)) strategies.push_back(s);
+    }
+  }
+  if (strategies.empty()) {
+    std::fprintf(stderr, "evr-bench planner: --strategies %s names none of adaptive, min-charge, charge-80, "
+                 "full-charge, fastest, economic\n", strategy_list.c_str());
+    return 2;
+  }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> dump(nullptr, std::fclose);
+  if (!dump_path.empty()) {
+    dump.reset(std::fopen(dump_path.c_str(), "w"));
+    if (!dump) {
+      std::fprintf(stderr, "evr-bench planner: cannot write --dump %s\n", dump_path.c_str());
+      return 1;
+    }
+  }
   const std::unique_ptr<LoadedRouting> loaded = OpenRouting(path, "planner");
   if (!loaded) return path.empty() ? 2 : 1;
   const RoutingData* data = &loaded->data;
@@ -61,19 +94,32 @@ int BenchPlanner(const std::vector<std::string>& args) {
   const SyntheticOracle synthetic;
   for (const auto& [oracle_name, oracle] :
        {std::pair<const char*, const WaitingOracle*>{"zero", &zero}, {"synthetic", &synthetic}}) {
-    for (Strategy strategy : {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80, Strategy::kFullCharge,
-                              Strategy::kFastest, Strategy::kEconomic}) {
+    for (Strategy strategy : strategies) {
       std::vector<double> ms;
-      double evaluations = 0, total_h = 0;
+      double evaluations = 0, expanded = 0, considered = 0, total_h = 0;
       int reachable = 0;
-      for (PlanRequest r : requests) {
+      for (size_t i = 0; i < requests.size(); ++i) {
+        PlanRequest r = requests[i];
         r.strategy = strategy;
         Stopwatch w;
         absl::StatusOr<Plan> plan = planner.PlanTrip(r, *oracle);
         ms.push_back(w.Seconds() * 1000);
+        if (dump) {
+          std::fprintf(dump.get(), "%s %s %zu", StrategyName(strategy), oracle_name, i);
+          if (plan.ok() && plan->status == PlanStatus::kOk) {
+            for (const PlanStop& stop : plan->stops) {
+              std::fprintf(dump.get(), " %u:%.3f:%.6f", stop.station, stop.charge_s, stop.soc_out);
+            }
+            std::fprintf(dump.get(), " total %.6f\n", plan->total_s);
+          } else {
+            std::fprintf(dump.get(), " %s\n", plan.ok() ? "unreachable" : "error");
+          }
+        }
         if (!plan.ok() || plan->status != PlanStatus::kOk) continue;
         ++reachable;
         evaluations += static_cast<double>(plan->stats.exact_evaluations);
+        expanded += static_cast<double>(plan->stats.expanded);
+        considered += static_cast<double>(plan->stats.routes_considered);
         total_h += plan->total_s / 3600;
       }
       const std::string name = std::string(StrategyName(strategy)) + " " + oracle_name;
@@ -85,13 +131,15 @@ int BenchPlanner(const std::vector<std::string>& args) {
       Figure("plan p99 " + name, Percentile(ms, 99), "ms");
       Figure("plan reachable " + name, reachable, "");
       Figure("plan exact evaluations mean " + name, evaluations / std::max(1, reachable), "");
+      Figure("plan expanded mean " + name, expanded / std::max(1, reachable), "");
+      Figure("plan routes considered mean " + name, considered / std::max(1, reachable), "");
       Figure("plan total time mean " + name, total_h / std::max(1, reachable), "h");
     }
   }
   return 0;
 }
 
-EVR_BENCH("planner", "--dataset FILE [--trips N] [--min-km KM] [--max-km KM]", BenchPlanner);
+EVR_BENCH("planner", "--dataset FILE [--trips N] [--min-km KM] [--max-km KM] [--strategies S,..] [--dump FILE]", BenchPlanner);
 
 }  // namespace
 }  // namespace evr::bench

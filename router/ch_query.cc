@@ -1,6 +1,7 @@
 // Bidirectional CH query with stall-on-demand, one-to-many, unpacking, and (de)serialisation.
 #include <algorithm>
 #include <functional>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 #include "router/contraction_hierarchy.h"
@@ -249,6 +250,56 @@ std::vector<uint64_t> ContractionHierarchyQuery::ManyToOne(std::span<const uint3
   }
   meeting_ = kNoArc;
   return result;
+}
+
+ChBuckets ContractionHierarchyQuery::MakeBuckets(std::span<const uint32_t> ends, bool toward_ends) {
+  settled_ = 0;
+  ChBuckets b;
+  b.toward_ends = toward_ends;
+  b.end_count = static_cast<uint32_t>(ends.size());
+  // (rank, end, distance) of every node each end's search settles, then grouped by rank. Stalled
+  // nodes are kept: their distance can only be too long, and the min over meeting nodes takes the
+  // true one at the path's highest node, which no search stalls.
+  std::vector<std::tuple<uint32_t, uint32_t, uint64_t>> entries;
+  Side& side = toward_ends ? backward_ : forward_;
+  for (uint32_t j = 0; j < ends.size(); ++j) {
+    Start(side, ch_.rank[ends[j]]);
+    FullUpward(side, !toward_ends);
+    for (uint32_t r : side.touched) {
+      if (side.dist[r] != kInfDistance) entries.emplace_back(r, j, side.dist[r]);
+    }
+  }
+  // touched also holds nodes reached but beaten later; their dist is the final tentative one,
+  // which is a real path's length, so it never undercuts the true distance either.
+  std::sort(entries.begin(), entries.end());
+  b.first.assign(ch_.node_count() + 1, 0);
+  for (const auto& [r, j, d] : entries) ++b.first[r + 1];
+  for (uint32_t r = 0; r < ch_.node_count(); ++r) b.first[r + 1] += b.first[r];
+  b.end.reserve(entries.size());
+  b.dist.reserve(entries.size());
+  for (const auto& [r, j, d] : entries) {
+    b.end.push_back(j);
+    b.dist.push_back(d);
+  }
+  meeting_ = kNoArc;
+  return b;
+}
+
+void ContractionHierarchyQuery::ScanBuckets(uint32_t node, const ChBuckets& buckets, std::span<uint64_t> out) {
+  settled_ = 0;
+  std::fill(out.begin(), out.end(), kInfDistance);
+  Side& side = buckets.toward_ends ? forward_ : backward_;
+  Start(side, ch_.rank[node]);
+  FullUpward(side, buckets.toward_ends);
+  for (uint32_t r : side.touched) {
+    const uint64_t d = side.dist[r];
+    if (d == kInfDistance) continue;
+    for (uint32_t i = buckets.first[r]; i < buckets.first[r + 1]; ++i) {
+      uint64_t& o = out[buckets.end[i]];
+      o = std::min(o, d + buckets.dist[i]);
+    }
+  }
+  meeting_ = kNoArc;
 }
 
 std::vector<uint64_t> ContractionHierarchyQuery::OneToAll(uint32_t source) {

@@ -66,6 +66,17 @@ absl::StatusOr<ChView> ChFromDataSet(const DataSet& dataset, absl::string_view p
 // Sizes and indices consistent; the first problem as a message, or empty.
 std::string CheckCh(const ChView& ch);
 
+// Upward search spaces of a fixed set of nodes ("ends"), as buckets by rank: bucket r holds
+// (end, distance) for every end whose search reached r (Knopp et al., many-to-many). Made once by
+// ContractionHierarchyQuery::MakeBuckets; immutable, so threads share one.
+struct ChBuckets {
+  bool toward_ends = true;  // backward searches from the ends: distances node -> end
+  uint32_t end_count = 0;
+  std::vector<uint32_t> first;  // rank count + 1, into end / dist
+  std::vector<uint32_t> end;
+  std::vector<uint64_t> dist;
+};
+
 // Per-thread query state; reuse one object for many queries.
 class ContractionHierarchyQuery {
  public:
@@ -87,6 +98,14 @@ class ContractionHierarchyQuery {
   // ends number more than about node_count / 64.
   std::vector<uint64_t> OneToAll(uint32_t source);
   std::vector<uint64_t> AllToOne(uint32_t target);
+
+  // Buckets of `ends`: with toward_ends their backward upward searches (for distances from any
+  // node to the ends), else their forward ones (from the ends to any node).
+  ChBuckets MakeBuckets(std::span<const uint32_t> ends, bool toward_ends);
+  // Distances between `node` and every end of `buckets` (node -> end when toward_ends, else
+  // end -> node): one upward search from `node` that scans the buckets it meets. `out` gets one
+  // distance per end (kInfDistance when unreachable). The same as OneToMany/ManyToOne.
+  void ScanBuckets(uint32_t node, const ChBuckets& buckets, std::span<uint64_t> out);
 
   // Settled nodes of the last query (both directions), for benchmarks.
   uint64_t last_settled() const { return settled_; }

@@ -206,38 +206,37 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   }
 
   // Heuristic: single-criterion CH driving time to the destination, admissible for driving time.
-  std::vector<uint32_t> sources = station_nodes_;
-  sources.push_back(origin_node);
-  // Many ends against one: a PHAST sweep when the ends are many for the network's size.
-  const bool sweep = static_cast<uint64_t>(node_count) < 64 * uint64_t{sources.size()};
-  const auto to_one = [&](ContractionHierarchyQuery& ch) {
-    if (!sweep) return ch.ManyToOne(sources, request.destination);
-    const std::vector<uint64_t> all = ch.AllToOne(request.destination);
-    std::vector<uint64_t> picked;
-    for (uint32_t v : sources) picked.push_back(all[v]);
-    return picked;
-  };
-  const std::vector<uint64_t> to_dest = to_one(ch_time_);
+  // With the station matrix, the range and estimate searches of each step become lookups; only
+  // the origin's row and the destination's column are searched, once per plan, by one upward
+  // search each against the stations' buckets.
+  std::vector<uint64_t> to_dest, origin_time, origin_energy, energy_to_dest;
+  if (distances_ != nullptr) {
+    const uint32_t s = ctx.station_count;
+    to_dest.resize(s + 1);
+    energy_to_dest.resize(s + 1);
+    origin_time.resize(s + 1);
+    origin_energy.resize(s + 1);
+    distances_->ToNode(ch_time_, false, request.destination, std::span<uint64_t>(to_dest).first(s));
+    distances_->ToNode(ch_energy_, true, request.destination, std::span<uint64_t>(energy_to_dest).first(s));
+    distances_->FromNode(ch_time_, false, origin_node, std::span<uint64_t>(origin_time).first(s));
+    distances_->FromNode(ch_energy_, true, origin_node, std::span<uint64_t>(origin_energy).first(s));
+    to_dest[s] = origin_time[s] = ch_time_.Distance(origin_node, request.destination);
+    energy_to_dest[s] = origin_energy[s] = ch_energy_.Distance(origin_node, request.destination);
+  } else {
+    std::vector<uint32_t> sources = station_nodes_;
+    sources.push_back(origin_node);
+    // Many ends against one: a PHAST sweep when the ends are many for the network's size.
+    const bool sweep = static_cast<uint64_t>(node_count) < 64 * uint64_t{sources.size()};
+    if (!sweep) {
+      to_dest = ch_time_.ManyToOne(sources, request.destination);
+    } else {
+      const std::vector<uint64_t> all = ch_time_.AllToOne(request.destination);
+      for (uint32_t v : sources) to_dest.push_back(all[v]);
+    }
+  }
   ctx.heuristic_s.resize(ctx.station_count + 2, 0);
   for (uint32_t i = 0; i <= ctx.station_count; ++i) {
     ctx.heuristic_s[i] = to_dest[i] == kInfDistance ? kInf : Seconds(to_dest[i]);
-  }
-  // With the station matrix, the range and estimate searches of each step become lookups; only
-  // the origin's row and the destination's column are searched, once per plan.
-  std::vector<uint64_t> origin_time, origin_energy, energy_to_dest;
-  if (distances_ != nullptr) {
-    std::vector<uint32_t> targets = station_nodes_;
-    targets.push_back(request.destination);
-    const auto from_origin = [&](ContractionHierarchyQuery& ch) {
-      if (!sweep) return ch.OneToMany(origin_node, targets);
-      const std::vector<uint64_t> all = ch.OneToAll(origin_node);
-      std::vector<uint64_t> picked;
-      for (uint32_t v : targets) picked.push_back(all[v]);
-      return picked;
-    };
-    origin_time = from_origin(ch_time_);
-    origin_energy = from_origin(ch_energy_);
-    energy_to_dest = to_one(ch_energy_);
   }
   if (ctx.heuristic_s[ctx.origin()] == kInf) {
     plan.reason = absl::StrCat("no road path from node ", origin_node, " to node ", request.destination);

@@ -52,6 +52,18 @@ void CheckAgainstDijkstra(const RoadNetworkView& n, Metric metric, int pairs, ui
   for (size_t i = 0; i < targets.size(); ++i) {
     REQUIRE(back[i] == DijkstraDistances(n, weights, targets[i])[s]);
   }
+  // Buckets of the targets: from and to any node, as Dijkstra (targets may repeat).
+  const ChBuckets toward = query.MakeBuckets(targets, true), from = query.MakeBuckets(targets, false);
+  std::vector<uint64_t> out(targets.size());
+  for (int k = 0; k < 5; ++k) {
+    const uint32_t v = node(rng);
+    INFO("buckets, node " << v);
+    query.ScanBuckets(v, toward, out);
+    const std::vector<uint64_t> from_v = DijkstraDistances(n, weights, v);
+    for (size_t i = 0; i < targets.size(); ++i) REQUIRE(out[i] == from_v[targets[i]]);
+    query.ScanBuckets(v, from, out);
+    for (size_t i = 0; i < targets.size(); ++i) REQUIRE(out[i] == DijkstraDistances(n, weights, targets[i])[v]);
+  }
   // The PHAST sweeps give every node's distance from / to one node.
   for (int k = 0; k < 3; ++k) {
     const uint32_t one = node(rng);

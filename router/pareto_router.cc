@@ -76,24 +76,11 @@ std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint
   return MergeLevels(std::move(routes));
 }
 
-std::vector<SearchTree> ParetoRouter::ForwardTrees(uint32_t source, uint64_t energy_budget_mwh) {
+std::vector<SearchTree> ParetoRouter::EndTrees(uint32_t node, uint64_t energy_budget_mwh, bool forward) {
   std::vector<SearchTree> trees;
   interrupted_ = absl::OkStatus();
   for (ParetoChQuery& q : queries_) {
-    trees.push_back(q.ForwardTree(source, energy_budget_mwh));
-    if (!q.interrupted().ok()) {
-      interrupted_ = q.interrupted();
-      return {};
-    }
-  }
-  return trees;
-}
-
-std::vector<SearchTree> ParetoRouter::BackwardTrees(uint32_t target, uint64_t energy_budget_mwh) {
-  std::vector<SearchTree> trees;
-  interrupted_ = absl::OkStatus();
-  for (ParetoChQuery& q : queries_) {
-    trees.push_back(q.BackwardTree(target, energy_budget_mwh));
+    trees.push_back(forward ? q.ForwardTree(node, energy_budget_mwh) : q.BackwardTree(node, energy_budget_mwh));
     if (!q.interrupted().ok()) {
       interrupted_ = q.interrupted();
       return {};

@@ -36,8 +36,12 @@ class ParetoRouter {
   // For many queries with one end fixed (a planner's origin or destination): that end's search
   // trees, one per speed level, and the routes between them and a station's precomputed trees.
   // The same routes as Routes(), without searching from the fixed end each time.
-  std::vector<SearchTree> ForwardTrees(uint32_t source, uint64_t energy_budget_mwh);
-  std::vector<SearchTree> BackwardTrees(uint32_t target, uint64_t energy_budget_mwh);
+  std::vector<SearchTree> ForwardTrees(uint32_t source, uint64_t energy_budget_mwh) {
+    return EndTrees(source, energy_budget_mwh, true);
+  }
+  std::vector<SearchTree> BackwardTrees(uint32_t target, uint64_t energy_budget_mwh) {
+    return EndTrees(target, energy_budget_mwh, false);
+  }
   std::vector<ParetoRoute> RoutesFromTrees(std::span<const SearchTree> forward, uint32_t to_station,
                                            uint64_t energy_budget_mwh) const;
   std::vector<ParetoRoute> RoutesToTrees(uint32_t from_station, std::span<const SearchTree> backward,
@@ -52,6 +56,7 @@ class ParetoRouter {
 
  private:
   void MapToBase(uint32_t level, std::vector<PathStep>* steps) const;
+  std::vector<SearchTree> EndTrees(uint32_t node, uint64_t energy_budget_mwh, bool forward);
 
   const RoutingData& data_;
   std::vector<LevelNetwork> levels_;

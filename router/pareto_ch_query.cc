@@ -239,11 +239,13 @@ SearchTree ParetoChQuery::CollectTree() const {
 }
 
 SearchTree ParetoChQuery::ForwardTree(uint32_t source, uint64_t energy_budget_mwh) {
+  interrupted_ = absl::OkStatus();
   Search(ch_.rank[source], true, energy_budget_mwh, 0, nullptr);
   return CollectTree();
 }
 
 SearchTree ParetoChQuery::BackwardTree(uint32_t target, uint64_t energy_budget_mwh) {
+  interrupted_ = absl::OkStatus();
   Search(ch_.rank[target], false, energy_budget_mwh, 0, nullptr);
   return CollectTree();
 }

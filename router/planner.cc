@@ -67,9 +67,10 @@ struct Planner::Context {
   std::vector<double> heuristic_s;  // CH driving time to the destination
   // The origin's forward and the destination's backward search trees (per speed level), made on
   // first use: every origin -> station and station -> destination edge combines one of them with
-  // the station's precomputed tree. Budget 0: not made yet.
+  // the station's precomputed tree. The budget they were made for; none: not made yet (a budget
+  // can be 0 mWh: a car at its reserve still reaches stations on its own node).
   std::vector<SearchTree> origin_trees, destination_trees;
-  uint64_t origin_trees_budget = 0, destination_trees_budget = 0;
+  std::optional<uint64_t> origin_trees_budget, destination_trees_budget;
 
   uint32_t origin() const { return station_count; }
   uint32_t destination() const { return station_count + 1; }
@@ -78,15 +79,25 @@ struct Planner::Context {
 Planner::Planner(const RoutingData& data, std::shared_ptr<const StationDistances> distances)
     : data_(data), router_(data), ch_time_(data.ch_time), ch_energy_(data.ch_energy),
       station_nodes_(data.network.station_node.begin(), data.network.station_node.end()),
-      distances_(distances != nullptr ? std::move(distances) : StationDistances::Build(data)) {
+      distances_(distances != nullptr && distances->station_count() == data.network.station_count()
+                     ? std::move(distances)
+                     : StationDistances::Build(data)) {
   const RoadNetworkView& n = data_.network;
-  distinct_kw_.assign(n.station_max_kw.begin(), n.station_max_kw.end());
+  // A NaN power (which the import rejects) would break the sort: such stations share one
+  // entry at the end, whose curve cannot charge, as ChargingModel answers for NaN.
+  for (double kw : n.station_max_kw) {
+    if (!std::isnan(kw)) distinct_kw_.push_back(kw);
+  }
   std::sort(distinct_kw_.begin(), distinct_kw_.end());
   distinct_kw_.erase(std::unique(distinct_kw_.begin(), distinct_kw_.end()), distinct_kw_.end());
+  const uint32_t nan_index = static_cast<uint32_t>(distinct_kw_.size());
   for (double kw : n.station_max_kw) {
-    station_kw_index_.push_back(static_cast<uint32_t>(
-        std::lower_bound(distinct_kw_.begin(), distinct_kw_.end(), kw) - distinct_kw_.begin()));
+    station_kw_index_.push_back(
+        std::isnan(kw) ? nan_index
+                       : static_cast<uint32_t>(std::lower_bound(distinct_kw_.begin(), distinct_kw_.end(), kw) -
+                                               distinct_kw_.begin()));
   }
+  distinct_kw_.push_back(std::numeric_limits<double>::quiet_NaN());
   dist_.assign(n.node_count(), kInfDistance);
   const uint32_t arcs = static_cast<uint32_t>(n.head.size());
   arc_time_.assign(arcs, kInfDistance);
@@ -144,8 +155,9 @@ std::vector<ParetoRoute> Planner::EdgeRoutes(Context& ctx, uint32_t from, uint32
   };
   std::vector<ParetoRoute> routes;
   const bool station_trees = !data_.trees.empty() && data_.trees[0].budget() >= budget_mwh;
-  const auto made = [&](std::vector<SearchTree>& trees, uint64_t& made_budget, bool forward, uint32_t node) {
-    if (made_budget < budget_mwh) {
+  const auto made = [&](std::vector<SearchTree>& trees, std::optional<uint64_t>& made_budget, bool forward,
+                        uint32_t node) {
+    if (!made_budget.has_value() || *made_budget < budget_mwh) {
       // A larger budget's trees hold every route of a smaller one; CombineTrees cuts at the budget.
       trees = forward ? router_.ForwardTrees(node, budget_mwh) : router_.BackwardTrees(node, budget_mwh);
       if (!router_.interrupted().ok()) {
@@ -191,7 +203,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   absl::StatusOr<ChargingModel> model = ChargingModel::Create(request.vehicle);
   if (!model.ok()) return model.status();
   const Vehicle& car = request.vehicle;
-  Context ctx{request, oracle, *model, station_count, {}, 0, {}, {}, {}, {}, {}, 0, 0};
+  Context ctx{request, oracle, *model, station_count, {}, 0, {}, {}, {}, {}, {}, {}, {}};
   ctx.origin_node = request.origin_station.has_value() ? station_nodes_[*request.origin_station] : request.origin;
   const auto excluded = [&](uint32_t w) { return !request.station_excluded.empty() && request.station_excluded[w]; };
   router_.set_interrupt(request.interrupt);
@@ -343,7 +355,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     const double need = car.reserve_soc + used + kSocSlack;
     double target = std::max(e.soc_in, need);
     if (target > e.max_soc + kSocSlack) return std::numeric_limits<double>::quiet_NaN();
-    if (!e.at_station) return target;
+    if (!e.at_station) return std::min(target, e.max_soc);  // no charging here; the slack stays
     switch (request.strategy) {
       case Strategy::kMinCharge: break;
       case Strategy::kCharge80: target = std::max(target, 0.8); break;
@@ -376,7 +388,6 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     if (request.strategy == Strategy::kEconomic) routes = routes.last(1);
     const double g_ready = e.ready_s - request.departure_s;
     for (ParetoRoute& r : routes) {
-      ++ctx.stats.routes_considered;
       // `flush` keeps only weights below the limit, and the weight is at least the sum so far
       // (the terms left are >= 0, and rounded sums are monotone): skip the charging model.
       const double drive_s = Seconds(r.cost.time_ms);
@@ -384,6 +395,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       const double used = Kwh(r.cost.energy_mwh) / cap;
       const double target = charge_target(e, w, used);
       if (std::isnan(target)) continue;
+      ++ctx.stats.routes_considered;
       const double charge_s = e.at_station ? curve(e.u).SecondsToCharge(e.soc_in, target) : 0;
       if (!std::isfinite(charge_s) || g_ready + charge_s + drive_s >= limit) continue;
       const double arrival = e.ready_s + charge_s + drive_s;

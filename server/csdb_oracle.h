@@ -57,7 +57,8 @@ class CsdbOracle final : public WaitingOracle {
   // Per batch, a call costs a loopback round trip (~0.1-0.3 ms) against ~10 us for an exact edge
   // evaluation, so larger batches win. With profiles the answers are local and the batch size
   // barely matters (Hamburg-Munich: 443 exact evaluations at 64 against 435 at 1, the same
-  // time), and keeping it means the planner asks the same questions either way.
+  // time). Kept at 64 so that plans stay those of the batched search in both modes; the
+  // questions differ in number (the planner skips candidates that cannot win), not in answers.
   size_t PreferredBatch() const override { return kPreferredBatch; }
   static constexpr size_t kPreferredBatch = 64;
 

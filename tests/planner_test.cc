@@ -213,6 +213,25 @@ TEST_CASE("Planner: a trip that needs one stop", "[planner]") {
   CHECK(charge(Strategy::kCharge80) < charge(Strategy::kFullCharge));
 }
 
+TEST_CASE("Planner: an empty car on a station's own node charges there", "[planner]") {
+  // Its budget is 0 mWh, which still reaches the station it stands on (a zero-cost edge).
+  const RoadNetwork network = Line({{"b", "", "", {49.001, 8.5}, 2, 50}});
+  auto f = Prepare(network, Caps(), "empty_at_station");
+  Planner planner(f->data);
+  ParetoRouter router(f->data);
+  PlanRequest req = Request(f->data.network, 20);
+  req.origin = f->data.network.station_node[0];
+  req.vehicle.initial_soc = 0;
+  absl::StatusOr<Plan> plan = planner.PlanTrip(req, ZeroOracle());
+  REQUIRE(plan.ok());
+  INFO(plan->reason);
+  REQUIRE(plan->status == PlanStatus::kOk);
+  CheckFeasible(f->data, router, req, ZeroOracle(), *plan);
+  REQUIRE(plan->stops.size() == 1);
+  CHECK(plan->stops[0].station == 0);
+  CHECK(plan->stops[0].charge_s > 0);
+}
+
 TEST_CASE("Planner: a slower route that saves charging time wins (brute force over one stop)", "[planner]") {
   // At a 22 kW station the energy 130 km/h costs over 110 km/h takes longer to charge than the
   // time it saves, so the last leg should not be the fastest route.

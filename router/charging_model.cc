@@ -93,6 +93,7 @@ ChargingCurve ChargingModel::Curve(double station_kw) const {
   c.can_charge_ = p_max > 0 && std::isfinite(p_max);
   if (!c.can_charge_) return c;
   const double k = p_max / (kSecondsPerHour * battery_kwh_);
+  c.full_rate_ = k;
   if (protocol_ == ChargingProtocol::kCpCv) {
     c.first_ = MakePhase(k, 0);
   } else {
@@ -124,6 +125,16 @@ double ChargingCurve::SecondsToCharge(double soc_from, double soc_to) const {
   const double s1 = After(first_, a, n1);
   if (b <= s1) return TimeTo(first_, a, b);
   return n1 + TimeTo(cv_, s1, b);
+}
+
+double ChargingCurve::LeastSeconds(double soc_from, double soc_to) const {
+  if (std::isnan(soc_from) || std::isnan(soc_to)) return kInf;
+  const double a = std::clamp(soc_from, 0.0, 1.0);
+  const double b = std::min(soc_to, end_soc_);
+  if (b <= a) return 0;
+  if (!can_charge_) return kInf;
+  constexpr double kShrink = 1 - 1e-9;
+  return (b - a) / full_rate_ * kShrink;
 }
 
 double ChargingCurve::SocAfter(double soc_from, double seconds) const {

@@ -116,6 +116,10 @@ class ChargingCurve {
   double SecondsToCharge(double soc_from, double soc_to) const;
   double SecondsToFull(double soc_from) const { return SecondsToCharge(soc_from, end_soc_); }
   double SocAfter(double soc_from, double seconds) const;
+  // A lower bound on SecondsToCharge without its exp/log: the SOC span at full power (the model
+  // never charges faster), shrunk by 1e-9, far more than either's rounding. For the planner's
+  // bounds on estimates.
+  double LeastSeconds(double soc_from, double soc_to) const;
   // False when the station cannot charge this car (SecondsToCharge is then +infinity).
   bool can_charge() const { return can_charge_; }
 
@@ -123,6 +127,7 @@ class ChargingCurve {
   friend class ChargingModel;
   double end_soc_ = 0;
   bool can_charge_ = false;
+  double full_rate_ = 0;  // SOC per second at p_max
   ChargingPhase first_;  // below the switch: CP or CC
   ChargingPhase cv_;     // from the switch on
 };

@@ -404,10 +404,9 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       if (w < ctx.station_count) queries.push_back({w, arrival});
     }
   };
-  // A lower bound, without the charging model, on the key `collect` and `flush` would give the
-  // estimate e.u -> w over `bound`: both charging times at the most power the station gives
-  // (the model never charges faster), shrunk by far more than their rounding. Nothing when the
-  // estimate would be dropped.
+  // A lower bound, without the charging model's exp/log, on the key `collect` and `flush` would
+  // give the estimate e.u -> w over `bound` (ChargingCurve::LeastSeconds for both charging
+  // times; the wait counts 0). Nothing when the estimate would be dropped.
   const auto add_bound = [&](const Expansion& e, uint32_t w, const Cost& bound) {
     const double limit = ctx.labels[w].g;
     const double g_ready = e.ready_s - request.departure_s;
@@ -416,19 +415,17 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     const double used = Kwh(bound.energy_mwh) / cap;
     const double target = charge_target(e, w, used);
     if (std::isnan(target)) return;
-    constexpr double kShrink = 1 - 1e-9;
-    const auto least_seconds = [&](double from, double to, uint32_t station) {
-      const double a = std::clamp(from, 0.0, 1.0), b = std::min(to, car.end_soc);
-      if (b <= a) return 0.0;
-      const double kw = model->ChargeKw(data_.network.station_max_kw[station]);
-      if (!(kw > 0) || !std::isfinite(kw)) return kInf;
-      return (b - a) * cap * 3600 / kw * kShrink;
-    };
-    const double charge_lb = e.at_station ? least_seconds(e.soc_in, target, e.u) : 0;
+    const double charge_lb = e.at_station ? curve(e.u).LeastSeconds(e.soc_in, target) : 0;
     if (!std::isfinite(charge_lb) || g_ready + charge_lb + drive_s >= limit) return;
-    double full_lb = w < ctx.station_count ? least_seconds(target - used, car.end_soc, w) : 0;
+    double full_lb = w < ctx.station_count ? curve(w).LeastSeconds(target - used, car.end_soc) : 0;
     if (!std::isfinite(full_lb)) full_lb = 0;  // the placeholder counts 0 there
     bounds.push_back({g_ready + charge_lb + drive_s + full_lb + ctx.heuristic_s[w], w, bound, limit});
+  };
+  // An expansion's estimate of the edge e.u -> w, from its least time and least energy.
+  const auto add_estimate = [&](const Expansion& e, uint32_t w, const Cost& bound) {
+    if (defer) return add_bound(e, w, bound);
+    ParetoRoute r{bound, 0, {}};
+    collect(e, w, std::span<ParetoRoute>(&r, 1), true, ctx.labels[w].g);
   };
   const auto flush = [&]() {
     waits.assign(queries.size(), 0);
@@ -577,12 +574,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       // Cheap estimates: the least time and the least energy of the edge as if one route had both
       // (a lower bound on both criteria).
       if (dest_energy <= e.budget && dest_time != kInfDistance) {
-        if (defer) {
-          add_bound(e, ctx.destination(), {dest_time, dest_energy});
-        } else {
-          ParetoRoute bound{{dest_time, dest_energy}, 0, {}};
-          collect(e, ctx.destination(), std::span<ParetoRoute>(&bound, 1), true, ctx.labels[ctx.destination()].g);
-        }
+        add_estimate(e, ctx.destination(), {dest_time, dest_energy});
       }
     } else {
       exact_routes = EdgeRoutes(ctx, u, ctx.destination(), e.budget, false);
@@ -598,12 +590,7 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
       if (request.origin_station == w) continue;
       if (request.lazy) {
         if (least_time[w] == kInfDistance) continue;
-        if (defer) {
-          add_bound(e, w, {least_time[w], least_energy[w]});
-        } else {
-          ParetoRoute bound{{least_time[w], least_energy[w]}, 0, {}};
-          collect(e, w, std::span<ParetoRoute>(&bound, 1), true, ctx.labels[w].g);
-        }
+        add_estimate(e, w, {least_time[w], least_energy[w]});
       } else {
         exact_routes = EdgeRoutes(ctx, u, w, e.budget, false);
         ++ctx.stats.exact_evaluations;

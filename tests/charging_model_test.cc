@@ -318,5 +318,33 @@ TEST_CASE("Charging: the SOC where the power falls to a level agrees with a sear
   }
 }
 
+TEST_CASE("Charging: a curve's least seconds bound its charging time from below, and tightly at full power",
+          "[charging]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> soc(0, 1), kw(1, 400), kwh(10, 100);
+  int below_switch = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const ChargingProtocol protocol = i % 2 == 0 ? ChargingProtocol::kCpCv : ChargingProtocol::kCcCv;
+    const ChargingModel m = Model(kwh(rng), protocol);
+    const double p = kw(rng);
+    const ChargingCurve c = m.Curve(p);
+    double a = soc(rng), b = soc(rng);
+    if (a > b) std::swap(a, b);
+    INFO("a " << a << " b " << b << " kW " << p);
+    const double exact = c.SecondsToCharge(a, b);
+    REQUIRE(exact == m.SecondsToCharge(a, b, p));
+    REQUIRE(c.LeastSeconds(a, b) <= exact);
+    // CP-CV charges at p_max below the switch: the bound is then the time, to its shrink.
+    if (protocol == ChargingProtocol::kCpCv && b < ChargingModel::kPhaseSwitchSoc) {
+      CHECK(c.LeastSeconds(a, b) == Approx(exact).epsilon(1e-6));
+      ++below_switch;
+    }
+  }
+  CHECK(below_switch > 1000);
+  const ChargingCurve none = Model(40, ChargingProtocol::kCpCv).Curve(0);
+  CHECK(none.LeastSeconds(0.2, 0.5) == std::numeric_limits<double>::infinity());
+  CHECK(none.LeastSeconds(0.5, 0.2) == 0);
+}
+
 }  // namespace
 }  // namespace evr

@@ -12,7 +12,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/experiments_json.h"
-#include "router/csv.h"
+#include "router/base/csv.h"
 
 namespace evr {
 namespace fs = std::filesystem;

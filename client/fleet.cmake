@@ -4,7 +4,7 @@ file(GLOB EVR_FLEET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fleet_
 list(REMOVE_ITEM EVR_FLEET_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fleet_main.cc)
 add_library(evr_fleet STATIC ${EVR_FLEET_SOURCES})
 target_include_directories(evr_fleet PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evr_fleet PUBLIC evr_router evr_proto gRPC::grpc++ spdlog::spdlog fmt::fmt Threads::Threads)
+target_link_libraries(evr_fleet PUBLIC evr_model evr_storage evr_proto gRPC::grpc++ spdlog::spdlog fmt::fmt Threads::Threads)
 evr_set_warnings(evr_fleet)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fleet_main.cc)

@@ -13,8 +13,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/fleet_pool.h"
-#include "router/charging_model.h"
-#include "router/vehicle.h"
+#include "router/model/charging_model.h"
+#include "router/model/vehicle.h"
 #include "spdlog/spdlog.h"
 
 namespace evr::fleet {

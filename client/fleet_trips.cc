@@ -5,9 +5,10 @@
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
-#include "router/contraction_hierarchy.h"
-#include "router/dataset.h"
-#include "router/routing_data.h"
+#include "router/search/contraction_hierarchy.h"
+#include "router/storage/dataset.h"
+#include "router/search/routing_data.h"
+#include "router/storage/routing_sections.h"
 
 namespace evr::fleet {
 

@@ -1,19 +1,25 @@
-# The routing core: no gRPC, no protobuf. Sources are every .cc in this folder.
-file(GLOB EVR_ROUTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(evr_router STATIC ${EVR_ROUTER_SOURCES})
-target_include_directories(evr_router PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evr_router
-  PUBLIC absl::status absl::statusor absl::strings absl::str_format absl::flat_hash_map
-         absl::span evr_osmium EXPAT::EXPAT
-  PRIVATE PkgConfig::XXHASH Threads::Threads)
-evr_set_warnings(evr_router)
+# The routing core: no gRPC, no protobuf. One static library per module folder (evr_<module>),
+# each declaring the modules it uses; docs/modules.md says which module may use which, and
+# scripts/check-includes checks it on every test run.
+function(evr_router_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS;LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(evr_${name} STATIC ${M_SOURCES})
+  target_include_directories(evr_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(evr_${name}
+    PUBLIC ${M_DEPS} ${M_LIBS} absl::status absl::statusor absl::strings absl::str_format absl::span
+    PRIVATE ${M_PRIVATE_DEPS} ${M_PRIVATE_LIBS})
+  evr_set_warnings(evr_${name})
+endfunction()
 
-add_executable(evr-prepare tools/prepare_main.cc tools/terminal_progress.cc)
-target_compile_definitions(evr-prepare PRIVATE EVR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(evr-prepare PRIVATE evr_router spdlog::spdlog fmt::fmt)
-evr_set_warnings(evr-prepare)
+# Lowest first: a module uses only modules listed before it (docs/modules.md).
+set(EVR_ROUTER_MODULES base network model import build search storage precompute planner export synth prepare)
+foreach(module ${EVR_ROUTER_MODULES})
+  add_subdirectory(${module})
+endforeach()
 
-# evr-synth: a generated country-sized network as .osm.pbf (libosmium's writer, via evr_osmium).
-add_executable(evr-synth tools/synth_main.cc tools/terminal_progress.cc)
-target_link_libraries(evr-synth PRIVATE evr_router spdlog::spdlog fmt::fmt)
-evr_set_warnings(evr-synth)
+# All of the core in one name, for tests and benchmarks that exercise every module.
+add_library(evr_router INTERFACE)
+list(TRANSFORM EVR_ROUTER_MODULES PREPEND evr_ OUTPUT_VARIABLE EVR_ROUTER_LIBRARIES)
+target_link_libraries(evr_router INTERFACE ${EVR_ROUTER_LIBRARIES})
+
+add_subdirectory(tools)

@@ -5,7 +5,7 @@ find_package(gRPC CONFIG REQUIRED)
 if(TARGET evr_csdb)
   add_library(evr_csdb_service STATIC csdb_service.cc csdb_server.cc csdb_stations.cc)
   target_include_directories(evr_csdb_service PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_router gRPC::grpc++ gRPC::grpc++_reflection)
+  target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_storage evr_import gRPC::grpc++ gRPC::grpc++_reflection)
   evr_set_warnings(evr_csdb_service)
 
   add_executable(csdb-server csdb_main.cc)

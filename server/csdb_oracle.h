@@ -16,8 +16,8 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
 #include "proto/csdb.grpc.pb.h"
-#include "router/interrupt.h"
-#include "router/planner.h"
+#include "router/base/interrupt.h"
+#include "router/planner/planner.h"
 
 namespace evr::server {
 

@@ -1,8 +1,8 @@
 #include "server/csdb_stations.h"
 
 #include "absl/strings/str_cat.h"
-#include "router/dataset.h"
-#include "router/network_io.h"
+#include "router/storage/dataset.h"
+#include "router/storage/network_io.h"
 
 namespace evr::server {
 

@@ -6,7 +6,7 @@
 
 #include "absl/status/statusor.h"
 #include "csdb/station.h"
-#include "router/station_import.h"
+#include "router/import/station_import.h"
 
 namespace evr::server {
 

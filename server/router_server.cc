@@ -4,6 +4,7 @@
 #include <grpcpp/health_check_service_interface.h>
 
 #include "absl/strings/str_cat.h"
+#include "router/storage/routing_sections.h"
 
 namespace evr::server {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "router/dataset.h"
-#include "router/routing_data.h"
+#include "router/storage/dataset.h"
+#include "router/search/routing_data.h"
 #include "server/router_service.h"
 
 namespace evr::server {

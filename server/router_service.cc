@@ -12,10 +12,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
-#include "router/network_summary.h"
-#include "router/planner.h"
-#include "router/route_geometry.h"
-#include "router/vehicle.h"
+#include "router/network/network_summary.h"
+#include "router/planner/planner.h"
+#include "router/export/route_geometry.h"
+#include "router/model/vehicle.h"
 
 namespace evr::server {
 namespace {

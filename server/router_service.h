@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "proto/router.grpc.pb.h"
-#include "router/dataset.h"
-#include "router/node_snap.h"
-#include "router/routing_data.h"
-#include "router/station_distances.h"
+#include "router/storage/dataset.h"
+#include "router/network/node_snap.h"
+#include "router/search/routing_data.h"
+#include "router/planner/station_distances.h"
 #include "server/csdb_oracle.h"
 
 namespace evr::server {

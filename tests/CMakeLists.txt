@@ -1,20 +1,20 @@
-# Catch2 tests, one file per unit; ctest sees each TEST_CASE.
-# evr_tests holds the routing core's tests (router/ only). Areas with other dependencies (csdb_*,
-# server_*, client_*) get test binaries of their own, defined below when their libraries exist.
-file(GLOB EVR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-list(FILTER EVR_TEST_SOURCES EXCLUDE REGEX "/(csdb|server|client)_[^/]*_test\\.cc$")
-add_executable(evr_tests test_main.cc ${EVR_TEST_SOURCES})
-target_link_libraries(evr_tests PRIVATE evr_router Catch2::Catch2)
-target_compile_definitions(evr_tests PRIVATE EVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-evr_set_warnings(evr_tests)
-catch_discover_tests(evr_tests PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# Catch2 tests, one file per unit; ctest sees each TEST_CASE. One shared Catch2 main.
+add_library(evr_test_main STATIC test_main.cc)
+target_link_libraries(evr_test_main PUBLIC Catch2::Catch2)
+target_compile_definitions(evr_test_main PUBLIC EVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+evr_set_warnings(evr_test_main)
 
+# The routing core's tests mirror its modules: tests/router/<module>/, one binary per module.
+add_subdirectory(router)
+
+add_test(NAME check_includes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-includes)
+add_test(NAME check_includes_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_includes_test.sh
+         ${PROJECT_SOURCE_DIR}/scripts/check-includes)
 add_test(NAME evr_prepare_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_cli_test.sh $<TARGET_FILE:evr-prepare>)
 
 # Per-area test binaries and script tests join here (one include file per area).
-file(GLOB EVR_TEST_AREAS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(area ${EVR_TEST_AREAS})
-  include(${area})
+foreach(area datasets csdb server_router client_fleet client_experiments export health_probe)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()
 
 add_subdirectory(bench)

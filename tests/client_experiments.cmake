@@ -1,8 +1,8 @@
 # evr-experiments' library (grid, runner, aggregation, report): a test binary of its own, since
 # client_* tests stay out of evr_tests. The CLI test runs the binary with a fake evr-fleet.
 if(TARGET evr_experiments)
-  add_executable(evr_client_experiments_tests test_main.cc ${CMAKE_CURRENT_SOURCE_DIR}/client_experiments_test.cc)
-  target_link_libraries(evr_client_experiments_tests PRIVATE evr_experiments Catch2::Catch2)
+  add_executable(evr_client_experiments_tests ${CMAKE_CURRENT_SOURCE_DIR}/client_experiments_test.cc)
+  target_link_libraries(evr_client_experiments_tests PRIVATE evr_experiments evr_test_main)
   evr_set_warnings(evr_client_experiments_tests)
   catch_discover_tests(evr_client_experiments_tests TEST_PREFIX "experiments: ")
   # With evr-fleet and both servers built, the script also runs a tiny real grid on Heidelberg

@@ -1,9 +1,9 @@
 # The fleet load generator's tests: the simulation core against fakes, the gRPC clients against an
 # in-process CSDB server, and the command line (fleet_cli_test.sh) against real server processes.
-file(GLOB EVR_CLIENT_FLEET_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/client_fleet_*_test.cc)
+set(EVR_CLIENT_FLEET_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/client_fleet_sim_test.cc)
 if(TARGET evr_fleet AND EVR_CLIENT_FLEET_TEST_SOURCES)
-  add_executable(evr_client_fleet_tests test_main.cc ${EVR_CLIENT_FLEET_TEST_SOURCES})
-  target_link_libraries(evr_client_fleet_tests PRIVATE evr_fleet Catch2::Catch2 Threads::Threads)
+  add_executable(evr_client_fleet_tests ${EVR_CLIENT_FLEET_TEST_SOURCES})
+  target_link_libraries(evr_client_fleet_tests PRIVATE evr_fleet evr_test_main Threads::Threads)
   if(TARGET evr_csdb_service)
     target_link_libraries(evr_client_fleet_tests PRIVATE evr_csdb_service)
     target_compile_definitions(evr_client_fleet_tests PRIVATE EVR_CSDB_SERVICE=1)

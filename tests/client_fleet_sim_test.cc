@@ -8,8 +8,8 @@
 
 #include "client/fleet_sim.h"
 #include "client/fleet_trips.h"
-#include "router/charging_model.h"
-#include "router/vehicle.h"
+#include "router/model/charging_model.h"
+#include "router/model/vehicle.h"
 
 namespace evr::fleet {
 namespace {

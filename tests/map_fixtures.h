@@ -8,11 +8,11 @@
 
 #include <catch2/catch.hpp>
 
-#include "router/graphml_import.h"
-#include "router/network_build.h"
-#include "router/osm_import.h"
-#include "router/pareto.h"
-#include "router/station_import.h"
+#include "router/import/graphml_import.h"
+#include "router/build/network_build.h"
+#include "router/import/osm_import.h"
+#include "router/base/pareto.h"
+#include "router/import/station_import.h"
 #include "tests/test_data.h"
 
 namespace evr::testing {

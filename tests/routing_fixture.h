@@ -9,9 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "router/dataset.h"
-#include "router/network_io.h"
-#include "router/routing_data.h"
+#include "router/storage/dataset.h"
+#include "router/storage/network_io.h"
+#include "router/search/routing_data.h"
+#include "router/precompute/precompute_routing.h"
+#include "router/storage/routing_sections.h"
 
 namespace evr::testing {
 

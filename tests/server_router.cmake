@@ -1,7 +1,7 @@
 # The router server's end-to-end tests (gRPC on loopback, with a real CSDB) and its CLI test.
 if(TARGET evr_router_service AND TARGET evr_csdb_service)
-  add_executable(evr_server_router_tests test_main.cc ${CMAKE_CURRENT_LIST_DIR}/server_router_test.cc)
-  target_link_libraries(evr_server_router_tests PRIVATE evr_router_service evr_csdb_service Catch2::Catch2
+  add_executable(evr_server_router_tests ${CMAKE_CURRENT_LIST_DIR}/server_router_test.cc)
+  target_link_libraries(evr_server_router_tests PRIVATE evr_router_service evr_csdb_service evr_test_main
                         Threads::Threads)
   target_compile_definitions(evr_server_router_tests PRIVATE EVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              EVR_PREPARE_BINARY="$<TARGET_FILE:evr-prepare>")

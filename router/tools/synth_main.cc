@@ -9,7 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
-#include "router/synth.h"
+#include "router/synth/synth.h"
 #include "router/tools/absl_fmt.h"
 #include "router/tools/terminal_progress.h"
 #include "spdlog/sinks/stdout_color_sinks.h"

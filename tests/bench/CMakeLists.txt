@@ -1,12 +1,11 @@
 # evr-bench: all benchmark families, each a .cc here that registers itself with EVR_BENCH.
 # Families needing more than the routing core link their libraries via bench_<area>.cmake files.
-file(GLOB EVR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_executable(evr-bench ${EVR_BENCH_SOURCES})
+add_executable(evr-bench bench_main.cc charging_bench.cc dataset_bench.cc planner_bench.cc planner_gap_bench.cc
+                         routing_bench.cc csdb_bench.cc router_rpc_bench.cc)
 target_link_libraries(evr-bench PRIVATE evr_router Threads::Threads)
 # The test fixtures some families reuse (random networks, the planner reference) locate data this way.
 target_compile_definitions(evr-bench PRIVATE EVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 evr_set_warnings(evr-bench)
-file(GLOB EVR_BENCH_AREAS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(area ${EVR_BENCH_AREAS})
-  include(${area})
+foreach(area bench_csdb bench_router)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "router/charging_model.h"
+#include "router/model/charging_model.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {

@@ -1,8 +1,8 @@
 // evr-bench dataset: what it costs to open a prepared data set (map + verify every checksum).
 #include <cstdio>
 
-#include "router/dataset.h"
-#include "router/network_io.h"
+#include "router/storage/dataset.h"
+#include "router/storage/network_io.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {

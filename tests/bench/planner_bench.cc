@@ -9,9 +9,9 @@
 
 #include "absl/strings/str_split.h"
 
-#include "router/dataset.h"
-#include "router/planner.h"
-#include "router/routing_data.h"
+#include "router/storage/dataset.h"
+#include "router/planner/planner.h"
+#include "router/search/routing_data.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
 

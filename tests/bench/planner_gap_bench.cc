@@ -1,5 +1,5 @@
 // evr-bench planner-gap: each strategy's optimality gap against the exhaustive reference
-// (tests/planner_brute_force.h: <= 3 stops, SOC grid 0.01, every Pareto route), on small random
+// (tests/router/planner/planner_brute_force.h: <= 3 stops, SOC grid 0.01, every Pareto route), on small random
 // networks and, with --dataset, on trips of a real data set restricted to the stations nearest
 // the trip's straight line (the planner gets the same stations through station_excluded).
 #include <algorithm>
@@ -7,13 +7,13 @@
 #include <map>
 #include <random>
 
-#include "router/geo.h"
-#include "router/planner.h"
-#include "router/speed_levels.h"
+#include "router/base/geo.h"
+#include "router/planner/planner.h"
+#include "router/network/speed_levels.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
 #include "tests/map_fixtures.h"
-#include "tests/planner_brute_force.h"
+#include "tests/router/planner/planner_brute_force.h"
 #include "tests/routing_fixture.h"
 
 namespace evr::bench {

@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "proto/router.grpc.pb.h"
-#include "router/planner.h"
-#include "router/station_distances.h"
+#include "router/planner/planner.h"
+#include "router/planner/station_distances.h"
 #include "server/router_server.h"
 #include "tests/bench/bench.h"
 

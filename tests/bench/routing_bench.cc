@@ -2,13 +2,15 @@
 #include <cstdio>
 #include <random>
 
-#include "router/contraction_hierarchy.h"
-#include "router/dataset.h"
-#include "router/pareto_ch.h"
-#include "router/pareto_router.h"
-#include "router/reference_search.h"
-#include "router/routing_data.h"
-#include "router/speed_levels.h"
+#include "router/search/contraction_hierarchy.h"
+#include "router/storage/dataset.h"
+#include "router/search/pareto_ch.h"
+#include "router/search/pareto_router.h"
+#include "router/search/reference_search.h"
+#include "router/search/routing_data.h"
+#include "router/network/speed_levels.h"
+#include "router/precompute/pareto_ch_build.h"
+#include "router/precompute/precompute_routing.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
 

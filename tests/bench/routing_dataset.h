@@ -5,8 +5,9 @@
 #include <memory>
 #include <string>
 
-#include "router/dataset.h"
-#include "router/routing_data.h"
+#include "router/storage/dataset.h"
+#include "router/search/routing_data.h"
+#include "router/storage/routing_sections.h"
 
 namespace evr::bench {
 

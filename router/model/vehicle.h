@@ -1,0 +1,81 @@
+#ifndef EVROUTE_ROUTER_MODEL_VEHICLE_H_
+#define EVROUTE_ROUTER_MODEL_VEHICLE_H_
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "router/model/energy_model.h"
+
+namespace evr {
+
+// How the charger drives the battery below the phase switch (SOC 0.8) of the paper's model;
+// above it both protocols are constant voltage. CP-CV is the default because it matched the
+// paper's measurements within +-2 % (CC-CV was more than 10 % off at the start of a charge).
+enum class ChargingProtocol { kCpCv, kCcCv };
+
+// "cp-cv" / "cc-cv".
+absl::string_view ChargingProtocolName(ChargingProtocol protocol);
+// Accepts "cp-cv", "cpcv", "cc-cv", "cccv" in any case.
+absl::StatusOr<ChargingProtocol> ParseChargingProtocol(absl::string_view name);
+
+// One electric vehicle as the planner sees it. A plain value: copy it freely, check it with
+// ValidateVehicle before use (ChargingModel::Create does).
+struct Vehicle {
+  // The paper terminates charging at SOC 0.99: in the CV phase the current falls linearly to zero
+  // at SOC 1, so the gap to 1 only shrinks by a constant factor per second and 1 is never reached.
+  static constexpr double kPaperEndSoc = 0.99;
+  // No cap of the car's own: the station's power is used as is (the paper's generic cars).
+  static constexpr double kUncappedKw = std::numeric_limits<double>::infinity();
+
+  std::string name;
+  // Usable capacity in kWh: the energy between SOC 0 and SOC 1.
+  double battery_kwh = 40.0;
+  // Consumption per km at a speed; the paper's B(v) unless coefficients are changed.
+  PaperEnergyModel energy_model;
+  // The most the car accepts (kW, DC). The charge power is min(station, this); +infinity: no cap.
+  double max_charge_kw = kUncappedKw;
+  ChargingProtocol protocol = ChargingProtocol::kCpCv;
+  // SOC at departure. The paper does not say; we start full, as after a night at home.
+  double initial_soc = 1.0;
+  // Minimum SOC on arrival anywhere (station or destination): a reserve the planner keeps.
+  double reserve_soc = 0.0;
+  // Charging stops here; see kPaperEndSoc.
+  double end_soc = kPaperEndSoc;
+
+  const EnergyModel& energy() const { return energy_model; }
+  // Energy <-> SOC for this battery (no charging or driving losses beyond the models).
+  double SocOfKwh(double kwh) const { return kwh / battery_kwh; }
+  double KwhOfSoc(double soc) const { return soc * battery_kwh; }
+  // Energy available for driving from `soc` down to the reserve (0 when already below it).
+  double UsableKwh(double soc) const { return soc > reserve_soc ? (soc - reserve_soc) * battery_kwh : 0.0; }
+};
+
+// Ok, or InvalidArgument naming the field and the bad value: battery_kwh not finite or <= 0;
+// max_charge_kw NaN or <= 0; initial_soc or reserve_soc outside [0, 1] or NaN; reserve_soc >= 1
+// or >= end_soc; end_soc not in (0, 1) (SOC 1 is never reached in the CV phase); an energy
+// coefficient NaN, infinite or negative, or drag_divisor <= 0.
+absl::Status ValidateVehicle(const Vehicle& vehicle);
+
+// The built-in catalogue. Each preset uses the paper's B(v) (fitted to a Renault ZOE and a Tesla
+// Model S85) and CP-CV; see docs/models.md for the sources of capacities and powers.
+struct VehiclePreset {
+  const char* name;
+  const char* description;
+  double battery_kwh;
+  double max_charge_kw;  // kUncappedKw for the paper's generic cars
+};
+const std::vector<VehiclePreset>& VehiclePresets();
+std::vector<std::string> VehiclePresetNames();
+// A preset by name (case-insensitive), or NotFound listing the names.
+absl::StatusOr<Vehicle> VehicleFromPreset(absl::string_view name);
+// The paper's experiment car: any capacity (it drew 20-40 kWh uniformly), B(v), CP-CV, no cap
+// of its own. Named "generic-<kWh>kwh".
+Vehicle GenericVehicle(double battery_kwh);
+
+}  // namespace evr
+
+#endif  // EVROUTE_ROUTER_MODEL_VEHICLE_H_

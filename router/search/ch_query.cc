@@ -1,0 +1,277 @@
+// Bidirectional CH query with stall-on-demand, one-to-many, buckets and unpacking.
+#include <algorithm>
+#include <functional>
+#include <tuple>
+
+#include "absl/strings/str_cat.h"
+#include "router/search/contraction_hierarchy.h"
+
+namespace evr {
+
+ChView View(const ChData& ch) {
+  ChView v;
+  v.rank = ch.rank;
+  v.order = ch.order;
+  v.first_up = ch.first_up;
+  v.up_head = ch.up_head;
+  v.up_weight = ch.up_weight;
+  v.up_arc = ch.up_arc;
+  v.first_down = ch.first_down;
+  v.down_tail = ch.down_tail;
+  v.down_weight = ch.down_weight;
+  v.down_arc = ch.down_arc;
+  v.unpack_first = ch.unpack_first;
+  v.unpack_second = ch.unpack_second;
+  return v;
+}
+
+void ContractionHierarchyQuery::Side::Reset() {
+  for (uint32_t r : touched) dist[r] = kInfDistance;
+  touched.clear();
+  heap.clear();
+}
+
+ContractionHierarchyQuery::ContractionHierarchyQuery(const ChView& ch) : ch_(ch) {
+  for (Side* s : {&forward_, &backward_}) {
+    s->dist.assign(ch.node_count(), kInfDistance);
+    s->parent_arc.assign(ch.node_count(), kNoArc);
+    s->parent.assign(ch.node_count(), kNoArc);
+  }
+}
+
+void ContractionHierarchyQuery::Start(Side& side, uint32_t rank) {
+  side.Reset();
+  side.dist[rank] = 0;
+  side.parent_arc[rank] = kNoArc;
+  side.parent[rank] = kNoArc;
+  side.touched.push_back(rank);
+  side.heap.emplace_back(0, rank);
+}
+
+uint32_t ContractionHierarchyQuery::SettleNext(Side& side, bool forward) {
+  while (!side.heap.empty()) {
+    std::pop_heap(side.heap.begin(), side.heap.end(), std::greater<>());
+    const auto [d, r] = side.heap.back();
+    side.heap.pop_back();
+    if (d > side.dist[r]) continue;
+    ++settled_;
+    // Stall-on-demand: r is reached shorter through a higher node already in this search, so no
+    // shortest path continues upward from r.
+    const auto& stall_first = forward ? ch_.first_down : ch_.first_up;
+    const auto& stall_other = forward ? ch_.down_tail : ch_.up_head;
+    const auto& stall_weight = forward ? ch_.down_weight : ch_.up_weight;
+    bool stalled = false;
+    for (uint32_t i = stall_first[r]; i < stall_first[r + 1] && !stalled; ++i) {
+      const uint64_t via = side.dist[stall_other[i]];
+      stalled = via != kInfDistance && via + stall_weight[i] < d;
+    }
+    if (stalled) return r;
+    const auto& first = forward ? ch_.first_up : ch_.first_down;
+    const auto& other = forward ? ch_.up_head : ch_.down_tail;
+    const auto& weight = forward ? ch_.up_weight : ch_.down_weight;
+    const auto& arc = forward ? ch_.up_arc : ch_.down_arc;
+    for (uint32_t i = first[r]; i < first[r + 1]; ++i) {
+      const uint32_t s = other[i];
+      const uint64_t nd = d + weight[i];
+      if (nd < side.dist[s]) {
+        if (side.dist[s] == kInfDistance) side.touched.push_back(s);
+        side.dist[s] = nd;
+        side.parent[s] = r;
+        side.parent_arc[s] = arc[i];
+        side.heap.emplace_back(nd, s);
+        std::push_heap(side.heap.begin(), side.heap.end(), std::greater<>());
+      }
+    }
+    return r;
+  }
+  return kNoArc;
+}
+
+uint64_t ContractionHierarchyQuery::Distance(uint32_t source, uint32_t target) {
+  settled_ = 0;
+  source_rank_ = ch_.rank[source];
+  target_rank_ = ch_.rank[target];
+  Start(forward_, source_rank_);
+  Start(backward_, target_rank_);
+  best_ = source == target ? 0 : kInfDistance;
+  meeting_ = source == target ? source_rank_ : kNoArc;
+  bool forward_turn = true;
+  while (true) {
+    const uint64_t f_min = forward_.heap.empty() ? kInfDistance : forward_.heap.front().first;
+    const uint64_t b_min = backward_.heap.empty() ? kInfDistance : backward_.heap.front().first;
+    if (std::min(f_min, b_min) >= best_) break;
+    Side& side = (forward_turn && f_min != kInfDistance) || b_min == kInfDistance ? forward_ : backward_;
+    const Side& other = &side == &forward_ ? backward_ : forward_;
+    const uint32_t r = SettleNext(side, &side == &forward_);
+    forward_turn = !forward_turn;
+    if (r == kNoArc) continue;
+    if (other.dist[r] != kInfDistance && side.dist[r] + other.dist[r] < best_) {
+      best_ = side.dist[r] + other.dist[r];
+      meeting_ = r;
+    }
+  }
+  return best_;
+}
+
+void ContractionHierarchyQuery::UnpackArc(uint32_t ch_arc, std::vector<uint32_t>* out) const {
+  std::vector<uint32_t> stack = {ch_arc};
+  while (!stack.empty()) {
+    const uint32_t a = stack.back();
+    stack.pop_back();
+    if (ch_.unpack_second[a] == kNoArc) {
+      out->push_back(ch_.unpack_first[a]);
+    } else {
+      stack.push_back(ch_.unpack_second[a]);
+      stack.push_back(ch_.unpack_first[a]);
+    }
+  }
+}
+
+std::vector<uint32_t> ContractionHierarchyQuery::PathArcs() const {
+  std::vector<uint32_t> arcs;
+  if (meeting_ == kNoArc) return arcs;
+  std::vector<uint32_t> up;
+  for (uint32_t r = meeting_; forward_.parent_arc[r] != kNoArc && r != source_rank_; r = forward_.parent[r]) {
+    up.push_back(forward_.parent_arc[r]);
+  }
+  std::reverse(up.begin(), up.end());
+  for (uint32_t a : up) UnpackArc(a, &arcs);
+  for (uint32_t r = meeting_; backward_.parent_arc[r] != kNoArc && r != target_rank_; r = backward_.parent[r]) {
+    UnpackArc(backward_.parent_arc[r], &arcs);
+  }
+  return arcs;
+}
+
+void ContractionHierarchyQuery::FullUpward(Side& side, bool forward) {
+  while (SettleNext(side, forward) != kNoArc) {
+  }
+}
+
+uint64_t ContractionHierarchyQuery::MeetPruned(Side& searching, const Side& full, bool forward) {
+  uint64_t best = kInfDistance;
+  while (!searching.heap.empty() && searching.heap.front().first < best) {
+    const uint32_t r = SettleNext(searching, forward);
+    if (r != kNoArc && full.dist[r] != kInfDistance) best = std::min(best, searching.dist[r] + full.dist[r]);
+  }
+  return best;
+}
+
+std::vector<uint64_t> ContractionHierarchyQuery::OneToMany(uint32_t source, std::span<const uint32_t> targets) {
+  settled_ = 0;
+  Start(forward_, ch_.rank[source]);
+  FullUpward(forward_, true);
+  std::vector<uint64_t> result;
+  result.reserve(targets.size());
+  for (uint32_t t : targets) {
+    Start(backward_, ch_.rank[t]);
+    result.push_back(MeetPruned(backward_, forward_, false));
+  }
+  meeting_ = kNoArc;
+  return result;
+}
+
+std::vector<uint64_t> ContractionHierarchyQuery::ManyToOne(std::span<const uint32_t> sources, uint32_t target) {
+  settled_ = 0;
+  Start(backward_, ch_.rank[target]);
+  FullUpward(backward_, false);
+  std::vector<uint64_t> result;
+  result.reserve(sources.size());
+  for (uint32_t s : sources) {
+    Start(forward_, ch_.rank[s]);
+    result.push_back(MeetPruned(forward_, backward_, true));
+  }
+  meeting_ = kNoArc;
+  return result;
+}
+
+ChBuckets ContractionHierarchyQuery::MakeBuckets(std::span<const uint32_t> ends, bool toward_ends) {
+  settled_ = 0;
+  ChBuckets b;
+  b.toward_ends = toward_ends;
+  b.end_count = static_cast<uint32_t>(ends.size());
+  // (rank, end, distance) of every node each end's search settles, then grouped by rank. Stalled
+  // nodes are kept: their distance can only be too long, and the min over meeting nodes takes the
+  // true one at the path's highest node, which no search stalls.
+  std::vector<std::tuple<uint32_t, uint32_t, uint64_t>> entries;
+  Side& side = toward_ends ? backward_ : forward_;
+  for (uint32_t j = 0; j < ends.size(); ++j) {
+    Start(side, ch_.rank[ends[j]]);
+    FullUpward(side, !toward_ends);
+    for (uint32_t r : side.touched) {
+      if (side.dist[r] != kInfDistance) entries.emplace_back(r, j, side.dist[r]);
+    }
+  }
+  // touched also holds nodes reached but beaten later; their dist is the final tentative one,
+  // which is a real path's length, so it never undercuts the true distance either.
+  std::sort(entries.begin(), entries.end());
+  b.first.assign(ch_.node_count() + 1, 0);
+  for (const auto& [r, j, d] : entries) ++b.first[r + 1];
+  for (uint32_t r = 0; r < ch_.node_count(); ++r) b.first[r + 1] += b.first[r];
+  b.end.reserve(entries.size());
+  b.dist.reserve(entries.size());
+  for (const auto& [r, j, d] : entries) {
+    b.end.push_back(j);
+    b.dist.push_back(d);
+  }
+  meeting_ = kNoArc;
+  return b;
+}
+
+void ContractionHierarchyQuery::ScanBuckets(uint32_t node, const ChBuckets& buckets, std::span<uint64_t> out) {
+  settled_ = 0;
+  std::fill(out.begin(), out.end(), kInfDistance);
+  Side& side = buckets.toward_ends ? forward_ : backward_;
+  Start(side, ch_.rank[node]);
+  FullUpward(side, buckets.toward_ends);
+  for (uint32_t r : side.touched) {
+    const uint64_t d = side.dist[r];
+    if (d == kInfDistance) continue;
+    for (uint32_t i = buckets.first[r]; i < buckets.first[r + 1]; ++i) {
+      uint64_t& o = out[buckets.end[i]];
+      o = std::min(o, d + buckets.dist[i]);
+    }
+  }
+  meeting_ = kNoArc;
+}
+
+std::vector<uint64_t> ContractionHierarchyQuery::OneToAll(uint32_t source) {
+  settled_ = 0;
+  Start(forward_, ch_.rank[source]);
+  FullUpward(forward_, true);
+  const uint32_t n = ch_.node_count();
+  std::vector<uint64_t> d(n, kInfDistance);
+  for (uint32_t r : forward_.touched) d[r] = forward_.dist[r];
+  // Every shortest path climbs to its highest node and then only descends: each rank takes the
+  // best of its upward distance and its higher in-neighbours, which are final by then.
+  for (uint32_t r = n; r-- > 0;) {
+    for (uint32_t i = ch_.first_down[r]; i < ch_.first_down[r + 1]; ++i) {
+      const uint64_t via = d[ch_.down_tail[i]];
+      if (via != kInfDistance) d[r] = std::min(d[r], via + ch_.down_weight[i]);
+    }
+  }
+  std::vector<uint64_t> by_node(n);
+  for (uint32_t r = 0; r < n; ++r) by_node[ch_.order[r]] = d[r];
+  meeting_ = kNoArc;
+  return by_node;
+}
+
+std::vector<uint64_t> ContractionHierarchyQuery::AllToOne(uint32_t target) {
+  settled_ = 0;
+  Start(backward_, ch_.rank[target]);
+  FullUpward(backward_, false);
+  const uint32_t n = ch_.node_count();
+  std::vector<uint64_t> d(n, kInfDistance);
+  for (uint32_t r : backward_.touched) d[r] = backward_.dist[r];
+  for (uint32_t r = n; r-- > 0;) {
+    for (uint32_t i = ch_.first_up[r]; i < ch_.first_up[r + 1]; ++i) {
+      const uint64_t via = d[ch_.up_head[i]];
+      if (via != kInfDistance) d[r] = std::min(d[r], via + ch_.up_weight[i]);
+    }
+  }
+  std::vector<uint64_t> by_node(n);
+  for (uint32_t r = 0; r < n; ++r) by_node[ch_.order[r]] = d[r];
+  meeting_ = kNoArc;
+  return by_node;
+}
+
+}  // namespace evr

@@ -1,0 +1,125 @@
+#include "router/search/pareto_router.h"
+
+#include <algorithm>
+
+#include "router/search/reference_search.h"
+
+namespace evr {
+
+std::vector<ParetoRoute> MergeLevels(std::vector<ParetoRoute> routes) {
+  std::stable_sort(routes.begin(), routes.end(), [](const ParetoRoute& a, const ParetoRoute& b) {
+    return std::tie(a.cost, a.level) < std::tie(b.cost, b.level);
+  });
+  std::vector<ParetoRoute> kept;
+  for (ParetoRoute& r : routes) {
+    if (kept.empty() || r.cost.energy_mwh < kept.back().cost.energy_mwh) kept.push_back(std::move(r));
+  }
+  return kept;
+}
+
+ParetoRouter::ParetoRouter(const RoutingData& data) : data_(data) {
+  for (size_t level = 0; level < data.level_caps.size(); ++level) {
+    levels_.emplace_back(data.network, data.level_caps[level]);
+    queries_.emplace_back(data.pareto_ch[level]);
+  }
+}
+
+void ParetoRouter::set_interrupt(const Interrupt* interrupt) {
+  for (ParetoChQuery& q : queries_) q.set_interrupt(interrupt);
+}
+
+void ParetoRouter::MapToBase(uint32_t level, std::vector<PathStep>* steps) const {
+  for (PathStep& s : *steps) s.alternative = levels_[level].base_alternative(s.arc);
+}
+
+std::vector<ParetoRoute> ParetoRouter::Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                              double epsilon, bool with_paths) {
+  std::vector<ParetoRoute> routes;
+  interrupted_ = absl::OkStatus();
+  for (uint32_t level = 0; level < queries_.size(); ++level) {
+    const std::vector<Cost> costs = queries_[level].Run(source, target, energy_budget_mwh, epsilon);
+    if (!queries_[level].interrupted().ok()) {
+      interrupted_ = queries_[level].interrupted();
+      return {};
+    }
+    for (size_t i = 0; i < costs.size(); ++i) {
+      ParetoRoute r{costs[i], level, {}};
+      if (with_paths) {
+        r.steps = queries_[level].Path(i);
+        MapToBase(level, &r.steps);
+      }
+      routes.push_back(std::move(r));
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
+std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
+  std::vector<ParetoRoute> routes;
+  std::vector<std::pair<uint32_t, uint32_t>> origins;
+  for (uint32_t level = 0; level < data_.trees.size(); ++level) {
+    const StationTreesView& trees = data_.trees[level];
+    const SearchTreeView forward = trees.Forward(from_station), backward = trees.Backward(to_station);
+    const std::vector<Cost> costs = CombineTrees(forward, backward, trees.budget(), with_paths ? &origins : nullptr);
+    for (size_t i = 0; i < costs.size(); ++i) {
+      ParetoRoute r{costs[i], level, {}};
+      if (with_paths) {
+        // Only the chosen routes are unpacked: the trees keep parents, not paths.
+        r.steps = UnpackTreePath(data_.pareto_ch[level], forward, origins[i].first, true);
+        std::vector<PathStep> back = UnpackTreePath(data_.pareto_ch[level], backward, origins[i].second, false);
+        r.steps.insert(r.steps.end(), back.begin(), back.end());
+        MapToBase(level, &r.steps);
+      }
+      routes.push_back(std::move(r));
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
+std::vector<SearchTree> ParetoRouter::EndTrees(uint32_t node, uint64_t energy_budget_mwh, bool forward) {
+  std::vector<SearchTree> trees;
+  interrupted_ = absl::OkStatus();
+  for (ParetoChQuery& q : queries_) {
+    trees.push_back(forward ? q.ForwardTree(node, energy_budget_mwh) : q.BackwardTree(node, energy_budget_mwh));
+    if (!q.interrupted().ok()) {
+      interrupted_ = q.interrupted();
+      return {};
+    }
+  }
+  return trees;
+}
+
+std::vector<ParetoRoute> ParetoRouter::RoutesFromTrees(std::span<const SearchTree> forward, uint32_t to_station,
+                                                       uint64_t energy_budget_mwh) const {
+  std::vector<ParetoRoute> routes;
+  for (uint32_t level = 0; level < forward.size() && level < data_.trees.size(); ++level) {
+    for (const Cost& c : CombineTrees(View(forward[level]), data_.trees[level].Backward(to_station), energy_budget_mwh)) {
+      routes.push_back({c, level, {}});
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
+std::vector<ParetoRoute> ParetoRouter::RoutesToTrees(uint32_t from_station, std::span<const SearchTree> backward,
+                                                     uint64_t energy_budget_mwh) const {
+  std::vector<ParetoRoute> routes;
+  for (uint32_t level = 0; level < backward.size() && level < data_.trees.size(); ++level) {
+    for (const Cost& c : CombineTrees(data_.trees[level].Forward(from_station), View(backward[level]), energy_budget_mwh)) {
+      routes.push_back({c, level, {}});
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
+std::vector<ParetoRoute> ReferenceParetoRoutes(std::span<const LevelNetwork> levels, uint32_t source, uint32_t target,
+                                               uint64_t energy_budget_mwh) {
+  std::vector<ParetoRoute> routes;
+  for (uint32_t level = 0; level < levels.size(); ++level) {
+    for (const ParetoPath& p : ReferenceParetoSearch(levels[level].view(), source, target, energy_budget_mwh)) {
+      routes.push_back({p.cost, level, {}});
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
+}  // namespace evr

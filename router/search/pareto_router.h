@@ -1,0 +1,77 @@
+#ifndef EVROUTE_ROUTER_SEARCH_PARETO_ROUTER_H_
+#define EVROUTE_ROUTER_SEARCH_PARETO_ROUTER_H_
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "router/base/interrupt.h"
+#include "router/search/pareto_ch.h"
+#include "router/search/routing_data.h"
+#include "router/network/speed_levels.h"
+
+namespace evr {
+
+// One Pareto-optimal route: its cost, the speed level it is driven at, and (when asked) its steps
+// with the base network's alternatives.
+struct ParetoRoute {
+  Cost cost;
+  uint32_t level = 0;
+  std::vector<PathStep> steps;
+};
+
+// Pareto queries over all speed levels of a data set, merged into one Pareto set sorted by time.
+// One object per thread: it holds one query object per level.
+class ParetoRouter {
+ public:
+  explicit ParetoRouter(const RoutingData& data);
+
+  // Between any two nodes, by the Pareto CH (upward + core searches).
+  std::vector<ParetoRoute> Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance,
+                                  double epsilon = 0, bool with_paths = false);
+  // Between two stations, from their precomputed trees (needs trees in the data set).
+  std::vector<ParetoRoute> StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths = false);
+
+  // For many queries with one end fixed (a planner's origin or destination): that end's search
+  // trees, one per speed level, and the routes between them and a station's precomputed trees.
+  // The same routes as Routes(), without searching from the fixed end each time.
+  std::vector<SearchTree> ForwardTrees(uint32_t source, uint64_t energy_budget_mwh) {
+    return EndTrees(source, energy_budget_mwh, true);
+  }
+  std::vector<SearchTree> BackwardTrees(uint32_t target, uint64_t energy_budget_mwh) {
+    return EndTrees(target, energy_budget_mwh, false);
+  }
+  std::vector<ParetoRoute> RoutesFromTrees(std::span<const SearchTree> forward, uint32_t to_station,
+                                           uint64_t energy_budget_mwh) const;
+  std::vector<ParetoRoute> RoutesToTrees(uint32_t from_station, std::span<const SearchTree> backward,
+                                         uint64_t energy_budget_mwh) const;
+
+  uint32_t level_count() const { return static_cast<uint32_t>(levels_.size()); }
+
+  // Polled inside Routes(); after a stop, Routes() returns nothing and interrupted() says why
+  // (until the next call). StationRoutes() is a few microseconds and is never interrupted.
+  void set_interrupt(const Interrupt* interrupt);
+  const absl::Status& interrupted() const { return interrupted_; }
+
+ private:
+  void MapToBase(uint32_t level, std::vector<PathStep>* steps) const;
+  std::vector<SearchTree> EndTrees(uint32_t node, uint64_t energy_budget_mwh, bool forward);
+
+  const RoutingData& data_;
+  std::vector<LevelNetwork> levels_;
+  std::vector<ParetoChQuery> queries_;
+  absl::Status interrupted_;
+};
+
+// Merges per-level Pareto sets into one (ties keep the lower level).
+std::vector<ParetoRoute> MergeLevels(std::vector<ParetoRoute> routes);
+
+// The same answer as ParetoRouter::Routes by the plain reference search on every level, for tests
+// and benchmarks (costs and levels; no paths).
+std::vector<ParetoRoute> ReferenceParetoRoutes(std::span<const LevelNetwork> levels, uint32_t source, uint32_t target,
+                                               uint64_t energy_budget_mwh = kInfDistance);
+
+}  // namespace evr
+
+#endif  // EVROUTE_ROUTER_SEARCH_PARETO_ROUTER_H_

@@ -1,0 +1,124 @@
+#include "router/search/contraction_hierarchy.h"
+
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "router/search/reference_search.h"
+#include "router/precompute/ch_build.h"
+#include "router/storage/routing_sections.h"
+#include "tests/map_fixtures.h"
+
+namespace evr {
+namespace {
+
+ChData BuildFor(const RoadNetworkView& n, std::span<const uint32_t> weights) {
+  const std::vector<uint32_t> tails = n.ComputeTails();
+  return BuildContractionHierarchy(n.node_count(), tails, n.head, weights);
+}
+
+// CH distances and unpacked paths against Dijkstra for `pairs` random pairs.
+void CheckAgainstDijkstra(const RoadNetworkView& n, Metric metric, int pairs, uint32_t seed) {
+  const std::vector<uint32_t> weights = ArcWeights(n, metric);
+  const ChData ch = BuildFor(n, weights);
+  REQUIRE(CheckCh(View(ch)).empty());
+  ContractionHierarchyQuery query(View(ch));
+  const std::vector<uint32_t> tails = n.ComputeTails();
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<uint32_t> node(0, n.node_count() - 1);
+  for (int i = 0; i < pairs; ++i) {
+    const uint32_t s = node(rng), t = node(rng);
+    const ReferencePath want = DijkstraPath(n, weights, s, t);
+    const uint64_t got = query.Distance(s, t);
+    INFO(MetricName(metric) << " pair " << i << ": " << s << " -> " << t);
+    REQUIRE(got == want.distance);
+    if (got == kInfDistance) continue;
+    const std::vector<uint32_t> arcs = query.PathArcs();
+    uint64_t sum = 0;
+    uint32_t at = s;
+    for (uint32_t a : arcs) {
+      REQUIRE(tails[a] == at);
+      at = n.head[a];
+      sum += weights[a];
+    }
+    REQUIRE(at == t);
+    REQUIRE(sum == got);
+  }
+  // One-to-many and many-to-one agree with one-to-all Dijkstra.
+  const uint32_t s = node(rng);
+  std::vector<uint32_t> targets;
+  for (int i = 0; i < 50; ++i) targets.push_back(node(rng));
+  const std::vector<uint64_t> all = DijkstraDistances(n, weights, s);
+  const std::vector<uint64_t> many = query.OneToMany(s, targets);
+  for (size_t i = 0; i < targets.size(); ++i) REQUIRE(many[i] == all[targets[i]]);
+  const std::vector<uint64_t> back = query.ManyToOne(targets, s);
+  for (size_t i = 0; i < targets.size(); ++i) {
+    REQUIRE(back[i] == DijkstraDistances(n, weights, targets[i])[s]);
+  }
+  // Buckets of the targets: from and to any node, as Dijkstra (targets may repeat).
+  const ChBuckets toward = query.MakeBuckets(targets, true), from = query.MakeBuckets(targets, false);
+  std::vector<uint64_t> out(targets.size());
+  for (int k = 0; k < 5; ++k) {
+    const uint32_t v = node(rng);
+    INFO("buckets, node " << v);
+    query.ScanBuckets(v, toward, out);
+    const std::vector<uint64_t> from_v = DijkstraDistances(n, weights, v);
+    for (size_t i = 0; i < targets.size(); ++i) REQUIRE(out[i] == from_v[targets[i]]);
+    query.ScanBuckets(v, from, out);
+    for (size_t i = 0; i < targets.size(); ++i) REQUIRE(out[i] == DijkstraDistances(n, weights, targets[i])[v]);
+  }
+  // The PHAST sweeps give every node's distance from / to one node.
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t one = node(rng);
+    REQUIRE(query.OneToAll(one) == DijkstraDistances(n, weights, one));
+    const std::vector<uint64_t> to = query.AllToOne(one);
+    for (int i = 0; i < 30; ++i) {
+      const uint32_t v = node(rng);
+      REQUIRE(to[v] == DijkstraDistances(n, weights, v)[one]);
+    }
+  }
+}
+
+TEST_CASE("CH: distances and paths equal Dijkstra on random networks", "[ch]") {
+  for (uint32_t seed = 1; seed <= 30; ++seed) {
+    const RoadNetwork n = testing::RandomNetwork(seed, 8 + static_cast<int>(seed % 5));
+    CheckAgainstDijkstra(View(n), Metric::kTime, 60, seed);
+    CheckAgainstDijkstra(View(n), Metric::kEnergy, 60, seed + 100);
+  }
+}
+
+TEST_CASE("CH: a hand-drawn graph with a shortcut and a parallel arc", "[ch]") {
+  //        1
+  //  a --------> b        a -> b is 1, b -> c is 1, a -> c is 5 and 3 (parallel),
+  //   \         /         so a -> c is 2 via b
+  //    5,3 -> c <-1
+  RoadNetwork n;
+  n.node_coord.resize(3);
+  n.first_out = {0, 3, 4, 4};
+  n.head = {1, 2, 2, 2};
+  const std::vector<uint32_t> weights = {1, 5, 3, 1};
+  const std::vector<uint32_t> tails = {0, 0, 0, 1};
+  const ChData ch = BuildContractionHierarchy(3, tails, n.head, weights);
+  ContractionHierarchyQuery q(View(ch));
+  CHECK(q.Distance(0, 2) == 2);
+  CHECK(q.PathArcs() == std::vector<uint32_t>{0, 3});
+  CHECK(q.Distance(2, 0) == kInfDistance);
+  CHECK(q.Distance(1, 1) == 0);
+  CHECK(q.PathArcs().empty());
+}
+
+TEST_CASE("CH: distances and paths equal Dijkstra on the real maps", "[ch][real]") {
+  for (const testing::RealMap& map : testing::kRealMaps) {
+    DYNAMIC_SECTION(map.name) {
+      const std::optional<RoadNetwork> n = testing::LoadRealMap(map);
+      if (!n) {
+        WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
+        continue;
+      }
+      CheckAgainstDijkstra(View(*n), Metric::kTime, 1000, 7);
+      CheckAgainstDijkstra(View(*n), Metric::kEnergy, 1000, 8);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace evr

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <random>
 
+#include "router/search/boa_star.h"
 #include "router/search/contraction_hierarchy.h"
 #include "router/storage/dataset.h"
 #include "router/search/pareto_ch.h"
@@ -16,6 +17,15 @@
 
 namespace evr::bench {
 namespace {
+
+// The same Pareto set: costs equal point by point (levels may differ on ties between levels).
+bool SameCosts(const std::vector<ParetoRoute>& a, const std::vector<ParetoRoute>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].cost != b[i].cost) return false;
+  }
+  return true;
+}
 
 void QueryFigures(const std::string& name, const std::vector<double>& micros) {
   Figure(name + " median", Percentile(micros, 50), "us");
@@ -96,8 +106,11 @@ int BenchRouting(const std::vector<std::string>& args) {
   std::vector<LevelNetwork> levels;
   for (float cap : data->level_caps) levels.emplace_back(n, cap);
   ParetoRouter router(*data);
+  std::vector<BoaStarSearch> boa;
+  for (const LevelNetwork& level : levels) boa.emplace_back(level.view());
   std::uniform_int_distribution<uint32_t> station(0, n.station_count() - 1);
-  std::vector<double> reference_us, pch_us, trees_us, table_us, sizes;
+  std::vector<double> reference_us, pch_us, boa_us, trees_us, table_us, sizes;
+  int boa_mismatches = 0;
   for (int i = 0; i < pareto_pairs; ++i) {
     const uint32_t a = station(rng), b = station(rng);
     const uint32_t s = n.station_node[a], t = n.station_node[b];
@@ -107,6 +120,14 @@ int BenchRouting(const std::vector<std::string>& args) {
     Stopwatch w2;
     router.Routes(s, t, budget);
     pch_us.push_back(w2.Seconds() * 1e6);
+    Stopwatch w5;
+    std::vector<ParetoRoute> per_level;
+    for (uint32_t level = 0; level < boa.size(); ++level) {
+      for (ParetoPath& p : boa[level].Run(s, t, budget)) per_level.push_back({p.cost, level, {}});
+    }
+    const std::vector<ParetoRoute> boa_routes = MergeLevels(std::move(per_level));
+    boa_us.push_back(w5.Seconds() * 1e6);
+    boa_mismatches += SameCosts(boa_routes, reference) ? 0 : 1;
     if (!data->trees.empty()) {
       Stopwatch w3;
       router.StationRoutes(a, b);
@@ -121,6 +142,9 @@ int BenchRouting(const std::vector<std::string>& args) {
   }
   QueryFigures("pareto reference query", reference_us);
   QueryFigures("pareto ch+core query", pch_us);
+  QueryFigures("pareto boa* query", boa_us);
+  Figure("pareto boa* speedup vs reference", Percentile(reference_us, 50) / Percentile(boa_us, 50), "x");
+  Figure("pareto boa* sets unlike the reference", boa_mismatches, "");
   Figure("pareto set size mean", [&] { double s = 0; for (double x : sizes) s += x; return s / static_cast<double>(sizes.size()); }(), "");
   Figure("pareto set size max", Percentile(sizes, 100), "");
   Figure("pareto ch speedup vs reference", Percentile(reference_us, 50) / Percentile(pch_us, 50), "x");

@@ -1,0 +1,115 @@
+#include "router/search/boa_star.h"
+
+#include <algorithm>
+#include <functional>
+#include <queue>
+#include <utility>
+
+namespace evr {
+
+BoaStarSearch::BoaStarSearch(const RoadNetworkView& network) : network_(network) {
+  const uint32_t n = network.node_count(), m = network.arc_count();
+  first_in_.assign(n + 1, 0);
+  for (uint32_t a = 0; a < m; ++a) ++first_in_[network.head[a] + 1];
+  for (uint32_t v = 0; v < n; ++v) first_in_[v + 1] += first_in_[v];
+  in_tail_.resize(m);
+  in_arc_.resize(m);
+  std::vector<uint32_t> fill(first_in_.begin(), first_in_.end() - 1);
+  min_time_.resize(m);
+  min_energy_arc_.resize(m);
+  for (uint32_t u = 0; u < n; ++u) {
+    for (uint32_t a = network.first_out[u]; a < network.first_out[u + 1]; ++a) {
+      const uint32_t slot = fill[network.head[a]]++;
+      in_tail_[slot] = u;
+      in_arc_[slot] = a;
+      uint32_t t = ~uint32_t{0}, e = ~uint32_t{0};
+      for (uint32_t k = network.first_alternative[a]; k < network.first_alternative[a + 1]; ++k) {
+        t = std::min(t, network.alternative_time_ms[k]);
+        e = std::min(e, network.alternative_energy_mwh[k]);
+      }
+      min_time_[a] = t;
+      min_energy_arc_[a] = e;
+    }
+  }
+  settled_energy_.assign(n, kInfDistance);
+}
+
+void BoaStarSearch::LowerBounds(uint32_t target, bool energy, uint64_t limit, std::vector<uint64_t>* bound) {
+  const std::vector<uint32_t>& weight = energy ? min_energy_arc_ : min_time_;
+  bound->assign(network_.node_count(), kInfDistance);
+  using Item = std::pair<uint64_t, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  (*bound)[target] = 0;
+  queue.emplace(0, target);
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > (*bound)[v]) continue;
+    for (uint32_t i = first_in_[v]; i < first_in_[v + 1]; ++i) {
+      const uint64_t nd = d + weight[in_arc_[i]];
+      if (nd > limit || (!energy && h_energy_[in_tail_[i]] == kInfDistance)) continue;
+      if (nd < (*bound)[in_tail_[i]]) {
+        (*bound)[in_tail_[i]] = nd;
+        queue.emplace(nd, in_tail_[i]);
+      }
+    }
+  }
+}
+
+std::vector<ParetoPath> BoaStarSearch::Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh) {
+  LowerBounds(target, true, energy_budget_mwh, &h_energy_);
+  LowerBounds(target, false, kInfDistance, &h_time_);
+  std::fill(settled_energy_.begin(), settled_energy_.end(), kInfDistance);
+  labels_.clear();
+  open_.clear();
+  settled_ = 0;
+  std::vector<uint32_t> found;
+  if (h_time_[source] == kInfDistance || h_energy_[source] > energy_budget_mwh) return {};
+
+  // With consistent bounds, f = g + h never decreases along a path, so labels leave the heap in
+  // lexicographic f order and every label settled at a node before has no more time there.
+  labels_.push_back({{0, 0}, source, kNone, {}});
+  open_.push_back({h_time_[source], h_energy_[source], 0});
+  const RoadNetworkView& n = network_;
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end());
+    const Open top = open_.back();
+    open_.pop_back();
+    const Label label = labels_[top.label];
+    const uint32_t v = label.node;
+    const uint64_t e = label.cost.energy_mwh;
+    if (e >= settled_energy_[v] || top.f_energy >= settled_energy_[target]) continue;
+    settled_energy_[v] = e;
+    ++settled_;
+    if (v == target) {
+      found.push_back(top.label);
+      continue;
+    }
+    for (uint32_t a = n.first_out[v]; a < n.first_out[v + 1]; ++a) {
+      const uint32_t w = n.head[a];
+      if (h_time_[w] == kInfDistance) continue;
+      for (uint32_t k = n.first_alternative[a]; k < n.first_alternative[a + 1]; ++k) {
+        const Cost c{label.cost.time_ms + n.alternative_time_ms[k], e + n.alternative_energy_mwh[k]};
+        const uint64_t f_energy = c.energy_mwh + h_energy_[w];
+        if (c.energy_mwh >= settled_energy_[w] || f_energy >= settled_energy_[target] ||
+            f_energy > energy_budget_mwh) {
+          continue;
+        }
+        labels_.push_back({c, w, top.label, {a, k}});
+        open_.push_back({c.time_ms + h_time_[w], f_energy, static_cast<uint32_t>(labels_.size() - 1)});
+        std::push_heap(open_.begin(), open_.end());
+      }
+    }
+  }
+  std::vector<ParetoPath> paths;
+  for (uint32_t index : found) {
+    ParetoPath p;
+    p.cost = labels_[index].cost;
+    for (uint32_t i = index; labels_[i].parent != kNone; i = labels_[i].parent) p.steps.push_back(labels_[i].step);
+    std::reverse(p.steps.begin(), p.steps.end());
+    paths.push_back(std::move(p));
+  }
+  return paths;
+}
+
+}  // namespace evr

@@ -1,0 +1,68 @@
+#ifndef EVROUTE_ROUTER_SEARCH_BOA_STAR_H_
+#define EVROUTE_ROUTER_SEARCH_BOA_STAR_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "router/base/pareto.h"
+#include "router/network/metric.h"
+#include "router/network/road_network.h"
+
+namespace evr {
+
+// Exact node -> node Pareto sets of (time, energy) by bi-objective A* (BOA*, Hernandez Ulloa et
+// al., ICAPS 2020), with no preprocessing: two plain backward Dijkstras from the target give
+// per-node lower bounds on the time and on the energy still to come; labels leave the open list
+// in lexicographic order of (time, energy) + bounds, so a label is dominated exactly when its
+// energy is not below the least energy settled at its node (one number per node, O(1)), and
+// pruned when its energy plus the bound cannot beat the least energy found at the target or
+// exceeds the budget. Same answer as ReferenceParetoSearch, on far fewer labels when source and
+// target are close relative to the network.
+//
+// One object per thread; it keeps its buffers between queries.
+class BoaStarSearch {
+ public:
+  explicit BoaStarSearch(const RoadNetworkView& network);
+
+  // Every Pareto-optimal path source -> target with energy <= budget, sorted by time, each with
+  // its (arc, alternative) steps.
+  std::vector<ParetoPath> Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance);
+
+  // Labels settled by the last Run (for benchmarks).
+  uint64_t last_settled() const { return settled_; }
+
+ private:
+  struct Label {
+    Cost cost;
+    uint32_t node;
+    uint32_t parent;  // label index, kNone at the source
+    PathStep step;
+  };
+  struct Open {
+    uint64_t f_time, f_energy;
+    uint32_t label;
+    // std::priority_queue is a max-heap: "less" means popped later.
+    bool operator<(const Open& o) const {
+      return f_time != o.f_time ? f_time > o.f_time : f_energy > o.f_energy;
+    }
+  };
+  static constexpr uint32_t kNone = ~uint32_t{0};
+
+  // Backward Dijkstra from `target` on the least time (or energy) over each arc's alternatives,
+  // settling only nodes within `limit` and, for time, only nodes whose energy bound fits the
+  // budget: a node the bounds leave at infinity cannot be on a path within the budget.
+  void LowerBounds(uint32_t target, bool energy, uint64_t limit, std::vector<uint64_t>* bound);
+
+  const RoadNetworkView& network_;
+  std::vector<uint32_t> first_in_, in_tail_, in_arc_;  // reverse adjacency
+  std::vector<uint32_t> min_time_, min_energy_arc_;     // per arc, over its alternatives
+  std::vector<uint64_t> h_time_, h_energy_;
+  std::vector<uint64_t> settled_energy_;  // least energy settled per node
+  std::vector<Label> labels_;
+  std::vector<Open> open_;
+  uint64_t settled_ = 0;
+};
+
+}  // namespace evr
+
+#endif  // EVROUTE_ROUTER_SEARCH_BOA_STAR_H_

@@ -1,0 +1,91 @@
+#include "router/search/boa_star.h"
+
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "router/import/profile.h"
+#include "router/network/speed_levels.h"
+#include "router/search/reference_search.h"
+#include "tests/map_fixtures.h"
+
+namespace evr {
+namespace {
+
+std::vector<Cost> Costs(const std::vector<ParetoPath>& paths) {
+  std::vector<Cost> c;
+  for (const ParetoPath& p : paths) c.push_back(p.cost);
+  return c;
+}
+
+// BOA* against the plain multi-label search on `pairs` random pairs: the same costs, and every
+// path re-sums to its cost from source to target.
+void CheckAgainstReference(const RoadNetworkView& n, int pairs, uint32_t seed, uint64_t budget = kInfDistance,
+                           bool conflicting = false) {
+  BoaStarSearch search(n);
+  const std::vector<uint32_t> tails = n.ComputeTails();
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<uint32_t> node(0, n.node_count() - 1);
+  size_t points = 0;
+  for (int i = 0; i < pairs; ++i) {
+    const uint32_t s = node(rng), t = node(rng);
+    INFO("pair " << i << ": " << s << " -> " << t << ", budget " << budget);
+    const std::vector<ParetoPath> got = search.Run(s, t, budget);
+    REQUIRE(Costs(got) == Costs(ReferenceParetoSearch(n, s, t, budget)));
+    for (const ParetoPath& p : got) REQUIRE(testing::ResumPath(n, tails, p.steps, s, t) == p.cost);
+    points += got.size();
+  }
+  if (conflicting) CHECK(points > static_cast<size_t>(pairs));  // more than one point per pair
+}
+
+TEST_CASE("BOA*: exactly the reference Pareto sets on random networks", "[boa]") {
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    const RoadNetwork n = testing::RandomNetwork(seed, seed % 2 ? 10 : 16);
+    CheckAgainstReference(View(n), 60, seed, kInfDistance, /*conflicting=*/true);
+  }
+}
+
+TEST_CASE("BOA*: an energy budget cuts the sets exactly like the reference", "[boa]") {
+  const RoadNetwork n = testing::RandomNetwork(7, 14);
+  for (uint64_t budget : {uint64_t{0}, uint64_t{500'000}, uint64_t{2'000'000}, uint64_t{6'000'000}}) {
+    CheckAgainstReference(View(n), 60, 70 + static_cast<uint32_t>(budget / 100'000), budget);
+  }
+}
+
+TEST_CASE("BOA*: source = target and unreachable targets", "[boa]") {
+  const RoadNetwork n = testing::RandomNetwork(3, 10);
+  BoaStarSearch search(View(n));
+  const std::vector<ParetoPath> self = search.Run(5, 5);
+  REQUIRE(self.size() == 1);
+  CHECK(self[0].cost == Cost{0, 0});
+  CHECK(self[0].steps.empty());
+  // A node with no way in: a fresh node is not in the network, so look for one with no in-arcs.
+  std::vector<int> in_degree(n.node_count(), 0);
+  for (uint32_t h : n.head) ++in_degree[h];
+  for (uint32_t v = 0; v < n.node_count(); ++v) {
+    if (in_degree[v] == 0 && v != 0) {
+      CHECK(search.Run(0, v).empty());
+      CHECK(Costs(ReferenceParetoSearch(View(n), 0, v)).empty());
+    }
+  }
+}
+
+// Per speed level, as the router searches real maps (speed_levels.h explains why).
+TEST_CASE("BOA*: the reference Pareto set on the real maps, per speed level", "[boa][real]") {
+  for (const testing::RealMap& map : testing::kRealMaps) {
+    DYNAMIC_SECTION(map.name) {
+      const std::optional<RoadNetwork> n = testing::LoadRealMap(map);
+      if (!n) {
+        WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
+        continue;
+      }
+      for (float cap : SpeedLevelCaps(*BuiltinProfile(map.profile))) {
+        const LevelNetwork level(View(*n), cap);
+        INFO(map.name << " cap " << cap);
+        CheckAgainstReference(level.view(), 40, 13);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace evr

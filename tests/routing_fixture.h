@@ -25,14 +25,16 @@ struct PreparedRouting {
 // nullptr when writing or loading fails (the caller REQUIREs it).
 inline std::unique_ptr<PreparedRouting> PrepareRouting(const RoadNetwork& network, const std::vector<float>& caps,
                                                        const std::string& name,
-                                                       uint64_t tree_budget_mwh = 100'000'000) {
+                                                       uint64_t tree_budget_mwh = 100'000'000,
+                                                       uint64_t pair_budget_mwh = 0) {
   const std::string path = (std::filesystem::temp_directory_path() / ("evr_routing_fixture_" + name + ".evr")).string();
   {
     DataSetWriter writer;
     AddNetworkSections(network, &writer);
     RoutingPrecomputeOptions options;
     options.tree_budget_mwh = tree_budget_mwh;
-    options.table = false;  // the planner uses trees and the Pareto CH
+    options.table = false;  // the planner uses trees (or pairs) and the Pareto CH
+    options.pair_budget_mwh = pair_budget_mwh;
     PrecomputeRouting(View(network), caps, options, &writer, nullptr);
     if (!writer.Write(path).ok()) return nullptr;
   }

@@ -154,6 +154,9 @@ std::vector<ParetoRoute> Planner::EdgeRoutes(Context& ctx, uint32_t from, uint32
     return g < ctx.station_count ? station_nodes_[g] : g == ctx.origin() ? ctx.origin_node : ctx.request.destination;
   };
   std::vector<ParetoRoute> routes;
+  // Station pairs or trees answer station -> station within their budget; the ends' legs need
+  // the trees.
+  const bool station_sets = router_.station_sets_budget() >= budget_mwh;
   const bool station_trees = !data_.trees.empty() && data_.trees[0].budget() >= budget_mwh;
   const auto made = [&](std::vector<SearchTree>& trees, std::optional<uint64_t>& made_budget, bool forward,
                         uint32_t node) {
@@ -168,7 +171,7 @@ std::vector<ParetoRoute> Planner::EdgeRoutes(Context& ctx, uint32_t from, uint32
     }
     return true;
   };
-  if (from < ctx.station_count && to < ctx.station_count && station_trees) {
+  if (from < ctx.station_count && to < ctx.station_count && station_sets) {
     routes = router_.StationRoutes(from, to, with_paths);
   } else if (from == ctx.origin() && to < ctx.station_count && station_trees && !with_paths) {
     if (!made(ctx.origin_trees, ctx.origin_trees_budget, true, ctx.origin_node)) return {};

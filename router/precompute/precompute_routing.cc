@@ -85,6 +85,14 @@ void PrecomputeRouting(const RoadNetworkView& network, const std::vector<float>&
                      table.first_pair.size() * 4;
     AddStationTableSections(table, writer);
   }
+  if (options.pair_budget_mwh > 0) {
+    const StationPairsData pairs = BuildStationPairs(network, level_caps, options.pair_budget_mwh, options.threads,
+                                                     &st.pairs, progress);
+    st.pairs_count = pairs.pair_target.size();
+    st.pairs_bytes = pairs.bytes.size() + pairs.pair_target.size() * 4 + pairs.first_byte.size() * 8 +
+                     pairs.first_pair.size() * 4;
+    AddStationPairsSections(pairs, writer);
+  }
 }
 
 }  // namespace evr

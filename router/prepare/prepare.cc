@@ -152,6 +152,11 @@ absl::Status Pipeline::Precompute(const RoadNetwork& network, DataSetWriter* wri
                          routing.tree_labels, routing.trees_seconds, routing.table_pairs, routing.table_bytes,
                          per_pair, routing.table_seconds));
   }
+  if (o_.routing.pair_budget_mwh > 0) {
+    Info(absl::StrFormat("station pairs (%.0f kWh): %d labels swept, %d pairs, %d points, %d bytes in %.2f s",
+                         static_cast<double>(o_.routing.pair_budget_mwh) / 1e6, routing.pairs.labels,
+                         routing.pairs_count, routing.pairs.points, routing.pairs_bytes, routing.pairs.seconds));
+  }
   return absl::OkStatus();
 }
 

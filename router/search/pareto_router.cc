@@ -54,7 +54,48 @@ std::vector<ParetoRoute> ParetoRouter::Routes(uint32_t source, uint32_t target, 
   return MergeLevels(std::move(routes));
 }
 
+uint64_t ParetoRouter::station_sets_budget() const {
+  if (data_.pairs.has_value()) return data_.pairs->budget();
+  return data_.trees.empty() ? 0 : data_.trees[0].budget();
+}
+
 std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
+  return data_.pairs.has_value() ? PairRoutes(from_station, to_station, with_paths)
+                                 : TreeRoutes(from_station, to_station, with_paths);
+}
+
+std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
+  // A station to itself: the empty route at level 0, as the trees answer.
+  if (from_station == to_station) return {ParetoRoute{{0, 0}, 0, {}}};
+  std::vector<ParetoRoute> routes;
+  for (const PairPoint& p : data_.pairs->Lookup(from_station, to_station)) routes.push_back({p.cost, p.level, {}});
+  if (!with_paths) return routes;
+  const uint32_t source = data_.network.station_node[from_station], target = data_.network.station_node[to_station];
+  boa_.resize(levels_.size());
+  for (uint32_t level = 0; level < levels_.size(); ++level) {
+    uint64_t most = 0;
+    bool any = false;
+    for (const ParetoRoute& r : routes) {
+      if (r.level == level) most = std::max(most, r.cost.energy_mwh), any = true;
+    }
+    if (!any) continue;
+    if (!boa_[level]) boa_[level] = std::make_unique<BoaStarSearch>(levels_[level].view());
+    // The level's own Pareto set within that energy holds every merged point of the level.
+    std::vector<ParetoPath> paths = boa_[level]->Run(source, target, most);
+    for (ParetoRoute& r : routes) {
+      if (r.level != level) continue;
+      const auto it = std::lower_bound(paths.begin(), paths.end(), r.cost,
+                                       [](const ParetoPath& p, const Cost& c) { return p.cost < c; });
+      if (it != paths.end() && it->cost == r.cost) {
+        r.steps = std::move(it->steps);
+        MapToBase(level, &r.steps);
+      }
+    }
+  }
+  return routes;
+}
+
+std::vector<ParetoRoute> ParetoRouter::TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
   std::vector<ParetoRoute> routes;
   std::vector<std::pair<uint32_t, uint32_t>> origins;
   for (uint32_t level = 0; level < data_.trees.size(); ++level) {

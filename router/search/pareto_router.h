@@ -2,11 +2,13 @@
 #define EVROUTE_ROUTER_SEARCH_PARETO_ROUTER_H_
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "router/base/interrupt.h"
+#include "router/search/boa_star.h"
 #include "router/search/pareto_ch.h"
 #include "router/search/routing_data.h"
 #include "router/network/speed_levels.h"
@@ -30,8 +32,12 @@ class ParetoRouter {
   // Between any two nodes, by the Pareto CH (upward + core searches).
   std::vector<ParetoRoute> Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance,
                                   double epsilon = 0, bool with_paths = false);
-  // Between two stations, from their precomputed trees (needs trees in the data set).
+  // Between two stations, from the precomputed station pairs when the data set has them, else
+  // from the stations' trees: every route within station_sets_budget(). With paths from pairs,
+  // each level's paths come from one BOA* search cut at that level's most energy.
   std::vector<ParetoRoute> StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths = false);
+  // The budget StationRoutes answers within (0: neither pairs nor trees prepared).
+  uint64_t station_sets_budget() const;
 
   // For many queries with one end fixed (a planner's origin or destination): that end's search
   // trees, one per speed level, and the routes between them and a station's precomputed trees.
@@ -56,11 +62,14 @@ class ParetoRouter {
 
  private:
   void MapToBase(uint32_t level, std::vector<PathStep>* steps) const;
+  std::vector<ParetoRoute> PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths);
+  std::vector<ParetoRoute> TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths);
   std::vector<SearchTree> EndTrees(uint32_t node, uint64_t energy_budget_mwh, bool forward);
 
   const RoutingData& data_;
   std::vector<LevelNetwork> levels_;
   std::vector<ParetoChQuery> queries_;
+  std::vector<std::unique_ptr<BoaStarSearch>> boa_;  // per level, made on first use (paths from pairs)
   absl::Status interrupted_;
 };
 

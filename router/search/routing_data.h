@@ -10,6 +10,7 @@
 #include "router/search/pareto_ch.h"
 #include "router/base/progress.h"
 #include "router/network/road_network.h"
+#include "router/search/station_pairs.h"
 #include "router/search/station_table.h"
 #include "router/search/station_trees.h"
 
@@ -24,6 +25,7 @@ struct RoutingData {
   std::vector<ParetoChView> pareto_ch;       // one per level
   std::vector<StationTreesView> trees;       // one per level; empty when not prepared
   std::optional<StationTableView> table;
+  std::optional<StationPairsView> pairs;       // exact station-to-station sets, when prepared
 };
 
 }  // namespace evr

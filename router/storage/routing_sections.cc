@@ -1,4 +1,4 @@
-// Every routing section of a data set (CHs, Pareto CHs, station trees, station table): how each
+// Every routing section of a data set (CHs, Pareto CHs, station trees, table and pairs): how each
 // is written, read back and checked. The in-memory types live in search/; only their files here.
 #include "router/storage/routing_sections.h"
 
@@ -72,7 +72,54 @@ void ForEachTableArray(Fn&& fn, auto& t) {
   fn("table.bytes", t.bytes);
 }
 
+template <typename Fn>
+void ForEachPairsArray(Fn&& fn, auto& p) {
+  fn("pairs.first_pair", p.first_pair);
+  fn("pairs.pair_target", p.pair_target);
+  fn("pairs.first_byte", p.first_byte);
+  fn("pairs.bytes", p.bytes);
+  fn("pairs.budget_mwh", p.budget_mwh);
+}
+
+// The first inconsistency of a station-pairs view, or empty.
+std::string CheckStationPairs(const StationPairsView& p, uint32_t station_count) {
+  if (p.first_pair.size() != size_t{station_count} + 1 || p.first_pair[0] != 0 ||
+      p.first_pair.back() != p.pair_target.size()) {
+    return "pair offsets do not match the stations";
+  }
+  if (p.budget_mwh.size() != 1) return "no budget";
+  if (p.first_byte.size() != p.pair_target.size() + 1 || p.first_byte[0] != 0 || p.first_byte.back() != p.bytes.size()) {
+    return "byte offsets do not match the pairs";
+  }
+  for (uint32_t s = 0; s < station_count; ++s) {
+    if (p.first_pair[s] > p.first_pair[s + 1]) return absl::StrCat("pair offsets fall at station ", s);
+    for (uint32_t i = p.first_pair[s]; i < p.first_pair[s + 1]; ++i) {
+      if (p.pair_target[i] >= station_count || (i > p.first_pair[s] && p.pair_target[i] <= p.pair_target[i - 1])) {
+        return absl::StrCat("targets of station ", s, " out of range or unsorted");
+      }
+    }
+  }
+  for (size_t i = 0; i + 1 < p.first_byte.size(); ++i) {
+    if (p.first_byte[i] > p.first_byte[i + 1]) return absl::StrCat("byte offsets fall at pair ", i);
+  }
+  return "";
+}
+
 }  // namespace
+
+void AddStationPairsSections(const StationPairsData& pairs, DataSetWriter* writer) {
+  AddSections(writer, "", [](auto&& fn, const auto& d) { ForEachPairsArray(fn, d); }, pairs);
+}
+
+absl::StatusOr<StationPairsView> StationPairsFromDataSet(const DataSet& dataset, uint32_t station_count) {
+  StationPairsView view;
+  const auto for_each = [](auto&& fn, auto& v) { ForEachPairsArray(fn, v); };
+  if (absl::Status status = GetSections(dataset, "", for_each, &view); !status.ok()) return status;
+  if (std::string problem = CheckStationPairs(view, station_count); !problem.empty()) {
+    return absl::DataLossError(absl::StrCat("station pairs are inconsistent: ", problem));
+  }
+  return view;
+}
 
 void AddChSections(const ChData& ch, absl::string_view prefix, DataSetWriter* writer) {
   AddSections(writer, absl::StrCat(prefix, "."), [](auto&& fn, const auto& d) { ForEachChArray(fn, d); }, ch);
@@ -242,6 +289,11 @@ absl::StatusOr<RoutingData> LoadRoutingData(const DataSet& dataset) {
       }
       data.trees.push_back(*view);
     }
+  }
+  if (dataset.Has("pairs.first_pair")) {
+    absl::StatusOr<StationPairsView> pairs = StationPairsFromDataSet(dataset, data.network.station_count());
+    if (!pairs.ok()) return pairs.status();
+    data.pairs = *pairs;
   }
   if (dataset.Has("table.first_pair")) {
     absl::StatusOr<StationTableView> table = StationTableFromDataSet(dataset);

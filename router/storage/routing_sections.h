@@ -8,6 +8,7 @@
 #include "router/search/contraction_hierarchy.h"
 #include "router/search/pareto_ch.h"
 #include "router/search/routing_data.h"
+#include "router/search/station_pairs.h"
 #include "router/search/station_table.h"
 #include "router/search/station_trees.h"
 #include "router/storage/dataset.h"
@@ -30,6 +31,10 @@ absl::StatusOr<StationTreesView> StationTreesFromDataSet(const DataSet& dataset,
 
 void AddStationTableSections(const StationTableData& table, DataSetWriter* writer);
 absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset);
+
+void AddStationPairsSections(const StationPairsData& pairs, DataSetWriter* writer);
+// Checks offsets, targets (below `station_count`, sorted per row) and sizes.
+absl::StatusOr<StationPairsView> StationPairsFromDataSet(const DataSet& dataset, uint32_t station_count);
 
 // The network and every routing section of `dataset`, as views into it.
 absl::StatusOr<RoutingData> LoadRoutingData(const DataSet& dataset);

@@ -25,7 +25,7 @@ namespace {
 constexpr char kUsage[] = R"(usage:
   evr-prepare --roads FILE [--roads FILE ...] [--stations FILE ...] [--profile NAME|FILE]
               [--max-snap-km KM] [--station-type fast|normal|all] [--min-kw KW]
-              [--tree-budget-kwh KWH] [--threads N] [--no-trees] [--no-table] [--pareto-core-degree D]
+              [--tree-budget-kwh KWH] [--pair-budget-kwh KWH] [--threads N] [--no-trees] [--no-table] [--pareto-core-degree D]
               [--log-level LEVEL] [--no-progress] --out FILE
   evr-prepare --verify FILE
   evr-prepare --export-dimacs PREFIX FILE.evr      (PREFIX.co, PREFIX-t.gr, PREFIX-e.gr,
@@ -97,6 +97,10 @@ absl::StatusOr<Options> ParseArgs(int argc, char** argv) {
       double kwh = 0;
       status = number(&kwh);
       o.prepare.routing.tree_budget_mwh = static_cast<uint64_t>(kwh * 1e6);
+    } else if (arg == "--pair-budget-kwh") {
+      double kwh = 0;
+      status = number(&kwh);
+      o.prepare.routing.pair_budget_mwh = static_cast<uint64_t>(kwh * 1e6);
     } else if (arg == "--threads") {
       double threads = 0;
       status = number(&threads);

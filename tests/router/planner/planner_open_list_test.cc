@@ -14,6 +14,7 @@
 #include "router/network/speed_levels.h"
 #include "tests/map_fixtures.h"
 #include "tests/routing_fixture.h"
+#include "tests/router/planner/plan_compare.h"
 
 namespace evr {
 namespace {
@@ -96,35 +97,10 @@ TEST_CASE("PlannerOpenList pops in the order of one heap holding every entry", "
   }
 }
 
-// Waits that depend on station and arrival time, so that estimates are no lower bounds.
-class HashOracle final : public WaitingOracle {
- public:
-  void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override {
-    for (size_t i = 0; i < queries.size(); ++i) {
-      wait_s[i] = static_cast<double>((queries[i].station * 7919u + static_cast<uint32_t>(queries[i].arrival_s) / 600) % 5) * 300;
-    }
-  }
-};
+using testing::CheckSamePlan;
+using testing::HashOracle;
+using testing::kStrategies;
 
-// Same stops, same charging, same times: == on doubles, since both searches do the same arithmetic.
-void CheckSamePlan(const absl::StatusOr<Plan>& a, const absl::StatusOr<Plan>& b) {
-  REQUIRE(a.ok());
-  REQUIRE(b.ok());
-  REQUIRE(a->status == b->status);
-  REQUIRE(a->stops.size() == b->stops.size());
-  for (size_t i = 0; i < a->stops.size(); ++i) {
-    CHECK(a->stops[i].station == b->stops[i].station);
-    CHECK(a->stops[i].charge_s == b->stops[i].charge_s);
-    CHECK(a->stops[i].soc_out == b->stops[i].soc_out);
-    CHECK(a->stops[i].wait_s == b->stops[i].wait_s);
-  }
-  REQUIRE(a->legs.size() == b->legs.size());
-  for (size_t i = 0; i < a->legs.size(); ++i) CHECK(a->legs[i].cost == b->legs[i].cost);
-  CHECK(a->total_s == b->total_s);
-}
-
-constexpr Strategy kStrategies[] = {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80,
-                                    Strategy::kFullCharge, Strategy::kFastest,  Strategy::kEconomic};
 
 // Plans with deferred estimates and with estimates weighed at once, for random trips; returns
 // how many were compared and how many of those stop to charge. Deferring must also weigh fewer

@@ -1,0 +1,88 @@
+// Plans from a data set with station pairs (exact station-to-station sets by sweeps) are the
+// plans from station trees alone: the same stops, charging and times, bit for bit.
+#include <catch2/catch.hpp>
+#include <random>
+#include <string>
+
+#include "router/import/profile.h"
+#include "router/network/speed_levels.h"
+#include "router/planner/planner.h"
+#include "tests/map_fixtures.h"
+#include "tests/router/planner/plan_compare.h"
+#include "tests/routing_fixture.h"
+#include "tests/test_data.h"
+
+namespace evr {
+namespace {
+
+// Random trips under every strategy and both oracles; returns how many plans stop to charge.
+int ComparePlans(const RoutingData& with_pairs, const RoutingData& trees_only, uint32_t seed, int trips,
+                 double min_kwh, double max_kwh) {
+  Planner pairs_planner(with_pairs), trees_planner(trees_only);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<uint32_t> node(0, with_pairs.network.node_count() - 1);
+  std::uniform_real_distribution<double> battery(min_kwh, max_kwh), start(0, 86400);
+  const ZeroOracle zero;
+  const testing::HashOracle hash;
+  const std::vector<uint32_t> tails = with_pairs.network.ComputeTails();
+  int with_stops = 0;
+  for (int i = 0; i < trips; ++i) {
+    PlanRequest req;
+    req.origin = node(rng);
+    req.destination = node(rng);
+    req.departure_s = start(rng);
+    req.vehicle = GenericVehicle(battery(rng));
+    req.with_paths = i % 2 == 0;
+    for (Strategy s : testing::kStrategies) {
+      for (const WaitingOracle* oracle : {static_cast<const WaitingOracle*>(&zero), static_cast<const WaitingOracle*>(&hash)}) {
+        req.strategy = s;
+        INFO("seed " << seed << " trip " << i << " " << StrategyName(s) << (oracle == &zero ? " zero" : " hash"));
+        const absl::StatusOr<Plan> a = pairs_planner.PlanTrip(req, *oracle);
+        const absl::StatusOr<Plan> b = trees_planner.PlanTrip(req, *oracle);
+        testing::CheckSamePlan(a, b);
+        // Equal-cost paths may differ between the searches; each must drive its leg at its cost.
+        if (req.with_paths) {
+          for (const PlanLeg& leg : a->legs) {
+            REQUIRE(testing::ResumPath(with_pairs.network, tails, leg.steps, leg.from_node, leg.to_node) == leg.cost);
+          }
+        }
+        with_stops += a->stops.empty() ? 0 : 1;
+      }
+    }
+  }
+  return with_stops;
+}
+
+TEST_CASE("Planner: station pairs give the plans of station trees on random networks", "[planner][pairs]") {
+  int with_stops = 0;
+  for (uint32_t seed = 41; seed <= 43; ++seed) {
+    const RoadNetwork network = testing::RandomNetwork(seed, 10, 10);
+    const std::vector<float> caps = SpeedLevelCaps(*BuiltinProfile("autobahn"));
+    auto pairs = testing::PrepareRouting(network, caps, "planner_pairs" + std::to_string(seed), 100'000'000, 100'000'000);
+    auto trees = testing::PrepareRouting(network, caps, "planner_trees" + std::to_string(seed), 100'000'000);
+    REQUIRE(pairs != nullptr);
+    REQUIRE(trees != nullptr);
+    with_stops += ComparePlans(pairs->data, trees->data, seed, 20, 0.4, 2.0);
+  }
+  CHECK(with_stops > 50);
+}
+
+TEST_CASE("Planner: station pairs give the plans of station trees on the Germany skeleton", "[planner][pairs][real]") {
+  EVR_REQUIRE_DATA_FILE(register_csv, "charging/bnetza-ladesaeulenregister-2022-01-01.csv");
+  (void)register_csv;
+  const testing::RealMap& map = testing::kRealMaps[4];
+  const std::optional<RoadNetwork> network = testing::LoadRealMap(map);
+  if (!network) {
+    WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
+    return;
+  }
+  const std::vector<float> caps = SpeedLevelCaps(*BuiltinProfile(map.profile));
+  auto pairs = testing::PrepareRouting(*network, caps, "planner_pairs_germany", 100'000'000, 100'000'000);
+  auto trees = testing::PrepareRouting(*network, caps, "planner_trees_germany", 100'000'000);
+  REQUIRE(pairs != nullptr);
+  REQUIRE(trees != nullptr);
+  CHECK(ComparePlans(pairs->data, trees->data, 6, 6, 20, 40) > 30);
+}
+
+}  // namespace
+}  // namespace evr

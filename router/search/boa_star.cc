@@ -59,19 +59,37 @@ void BoaStarSearch::LowerBounds(uint32_t target, bool energy, uint64_t limit, st
 std::vector<ParetoPath> BoaStarSearch::Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh) {
   LowerBounds(target, true, energy_budget_mwh, &h_energy_);
   LowerBounds(target, false, kInfDistance, &h_time_);
+  return Search(source, target, energy_budget_mwh, h_time_, h_energy_);
+}
+
+std::vector<ParetoPath> BoaStarSearch::RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                                     std::span<const uint64_t> time_bound,
+                                                     std::span<const uint64_t> energy_bound) {
+  return Search(source, target, energy_budget_mwh, time_bound, energy_bound);
+}
+
+std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                              std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy) {
   std::fill(settled_energy_.begin(), settled_energy_.end(), kInfDistance);
   labels_.clear();
   open_.clear();
   settled_ = 0;
+  interrupted_ = absl::OkStatus();
   std::vector<uint32_t> found;
-  if (h_time_[source] == kInfDistance || h_energy_[source] > energy_budget_mwh) return {};
+  if (h_time[source] == kInfDistance || h_energy[source] > energy_budget_mwh) return {};
 
   // With consistent bounds, f = g + h never decreases along a path, so labels leave the heap in
   // lexicographic f order and every label settled at a node before has no more time there.
   labels_.push_back({{0, 0}, source, kNone, {}});
-  open_.push_back({h_time_[source], h_energy_[source], 0});
+  open_.push_back({h_time[source], h_energy[source], 0});
   const RoadNetworkView& n = network_;
+  uint32_t until_poll = kInterruptPollSteps;
   while (!open_.empty()) {
+    if (interrupt_ != nullptr && --until_poll == 0) {
+      until_poll = kInterruptPollSteps;
+      interrupted_ = interrupt_->Check();
+      if (!interrupted_.ok()) return {};
+    }
     std::pop_heap(open_.begin(), open_.end());
     const Open top = open_.back();
     open_.pop_back();
@@ -87,16 +105,16 @@ std::vector<ParetoPath> BoaStarSearch::Run(uint32_t source, uint32_t target, uin
     }
     for (uint32_t a = n.first_out[v]; a < n.first_out[v + 1]; ++a) {
       const uint32_t w = n.head[a];
-      if (h_time_[w] == kInfDistance) continue;
+      if (h_time[w] == kInfDistance || h_energy[w] == kInfDistance) continue;
       for (uint32_t k = n.first_alternative[a]; k < n.first_alternative[a + 1]; ++k) {
         const Cost c{label.cost.time_ms + n.alternative_time_ms[k], e + n.alternative_energy_mwh[k]};
-        const uint64_t f_energy = c.energy_mwh + h_energy_[w];
+        const uint64_t f_energy = c.energy_mwh + h_energy[w];
         if (c.energy_mwh >= settled_energy_[w] || f_energy >= settled_energy_[target] ||
             f_energy > energy_budget_mwh) {
           continue;
         }
         labels_.push_back({c, w, top.label, {a, k}});
-        open_.push_back({c.time_ms + h_time_[w], f_energy, static_cast<uint32_t>(labels_.size() - 1)});
+        open_.push_back({c.time_ms + h_time[w], f_energy, static_cast<uint32_t>(labels_.size() - 1)});
         std::push_heap(open_.begin(), open_.end());
       }
     }

@@ -2,7 +2,11 @@
 #define EVROUTE_ROUTER_SEARCH_BOA_STAR_H_
 
 #include <cstdint>
+#include <span>
 #include <vector>
+
+#include "absl/status/status.h"
+#include "router/base/interrupt.h"
 
 #include "router/base/pareto.h"
 #include "router/network/metric.h"
@@ -28,6 +32,18 @@ class BoaStarSearch {
   // its (arc, alternative) steps.
   std::vector<ParetoPath> Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance);
 
+  // The same with lower bounds given per node (time ms and energy mWh still to `target`, e.g.
+  // from the CHs' one-to-all sweeps; kInfDistance where the target cannot be reached). They must
+  // be consistent (bound(u) <= arc + bound(v) for every arc alternative), as exact distances on
+  // each arc's least time and least energy are.
+  std::vector<ParetoPath> RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                        std::span<const uint64_t> time_bound, std::span<const uint64_t> energy_bound);
+
+  // Polled every kInterruptPollSteps pops; once it reports a stop, Run returns nothing and
+  // interrupted() says why until the next run. nullptr (the default): never stops.
+  void set_interrupt(const Interrupt* interrupt) { interrupt_ = interrupt; }
+  const absl::Status& interrupted() const { return interrupted_; }
+
   // Labels settled by the last Run (for benchmarks).
   uint64_t last_settled() const { return settled_; }
 
@@ -48,6 +64,8 @@ class BoaStarSearch {
   };
   static constexpr uint32_t kNone = ~uint32_t{0};
 
+  std::vector<ParetoPath> Search(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                 std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy);
   // Backward Dijkstra from `target` on the least time (or energy) over each arc's alternatives,
   // settling only nodes within `limit` and, for time, only nodes whose energy bound fits the
   // budget: a node the bounds leave at infinity cannot be on a path within the budget.
@@ -61,6 +79,8 @@ class BoaStarSearch {
   std::vector<Label> labels_;
   std::vector<Open> open_;
   uint64_t settled_ = 0;
+  const Interrupt* interrupt_ = nullptr;
+  absl::Status interrupted_;
 };
 
 }  // namespace evr

@@ -17,7 +17,8 @@ std::vector<ParetoRoute> MergeLevels(std::vector<ParetoRoute> routes) {
   return kept;
 }
 
-ParetoRouter::ParetoRouter(const RoutingData& data) : data_(data) {
+ParetoRouter::ParetoRouter(const RoutingData& data)
+    : data_(data), time_query_(data.ch_time), energy_query_(data.ch_energy) {
   for (size_t level = 0; level < data.level_caps.size(); ++level) {
     levels_.emplace_back(data.network, data.level_caps[level]);
     queries_.emplace_back(data.pareto_ch[level]);
@@ -25,7 +26,28 @@ ParetoRouter::ParetoRouter(const RoutingData& data) : data_(data) {
 }
 
 void ParetoRouter::set_interrupt(const Interrupt* interrupt) {
+  interrupt_ = interrupt;
   for (ParetoChQuery& q : queries_) q.set_interrupt(interrupt);
+  for (std::unique_ptr<BoaStarSearch>& b : boa_) {
+    if (b) b->set_interrupt(interrupt);
+  }
+}
+
+bool ParetoRouter::UsesBoaStar() const {
+  if (node_pair_search_ != NodePairSearch::kAuto) return node_pair_search_ == NodePairSearch::kBoaStar;
+  for (const ParetoChView& ch : data_.pareto_ch) {
+    if (ch.core_first_rank() < ch.node_count()) return true;
+  }
+  return false;
+}
+
+BoaStarSearch& ParetoRouter::Boa(uint32_t level) {
+  boa_.resize(levels_.size());
+  if (!boa_[level]) {
+    boa_[level] = std::make_unique<BoaStarSearch>(levels_[level].view());
+    boa_[level]->set_interrupt(interrupt_);
+  }
+  return *boa_[level];
 }
 
 void ParetoRouter::MapToBase(uint32_t level, std::vector<PathStep>* steps) const {
@@ -34,6 +56,42 @@ void ParetoRouter::MapToBase(uint32_t level, std::vector<PathStep>* steps) const
 
 std::vector<ParetoRoute> ParetoRouter::Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                               double epsilon, bool with_paths) {
+  if (epsilon == 0 && UsesBoaStar()) return BoaRoutes(source, target, energy_budget_mwh, with_paths);
+  return ChRoutes(source, target, energy_budget_mwh, epsilon, with_paths);
+}
+
+// Each level's arcs are alternatives of the base arcs, so distances on the least time and the
+// least energy per arc (the two CHs) bound every level from below, consistently.
+std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                                 bool with_paths) {
+  interrupted_ = absl::OkStatus();
+  if (bounds_target_ != target) {
+    time_bound_ = time_query_.AllToOne(target);
+    energy_bound_ = energy_query_.AllToOne(target);
+    bounds_target_ = target;
+  }
+  std::vector<ParetoRoute> routes;
+  for (uint32_t level = 0; level < levels_.size(); ++level) {
+    BoaStarSearch& boa = Boa(level);
+    std::vector<ParetoPath> paths = boa.RunWithBounds(source, target, energy_budget_mwh, time_bound_, energy_bound_);
+    if (!boa.interrupted().ok()) {
+      interrupted_ = boa.interrupted();
+      return {};
+    }
+    for (ParetoPath& p : paths) {
+      ParetoRoute r{p.cost, level, {}};
+      if (with_paths) {
+        r.steps = std::move(p.steps);
+        MapToBase(level, &r.steps);
+      }
+      routes.push_back(std::move(r));
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
+std::vector<ParetoRoute> ParetoRouter::ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                                double epsilon, bool with_paths) {
   std::vector<ParetoRoute> routes;
   interrupted_ = absl::OkStatus();
   for (uint32_t level = 0; level < queries_.size(); ++level) {
@@ -71,7 +129,6 @@ std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_
   for (const PairPoint& p : data_.pairs->Lookup(from_station, to_station)) routes.push_back({p.cost, p.level, {}});
   if (!with_paths) return routes;
   const uint32_t source = data_.network.station_node[from_station], target = data_.network.station_node[to_station];
-  boa_.resize(levels_.size());
   for (uint32_t level = 0; level < levels_.size(); ++level) {
     uint64_t most = 0;
     bool any = false;
@@ -79,9 +136,8 @@ std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_
       if (r.level == level) most = std::max(most, r.cost.energy_mwh), any = true;
     }
     if (!any) continue;
-    if (!boa_[level]) boa_[level] = std::make_unique<BoaStarSearch>(levels_[level].view());
     // The level's own Pareto set within that energy holds every merged point of the level.
-    std::vector<ParetoPath> paths = boa_[level]->Run(source, target, most);
+    std::vector<ParetoPath> paths = Boa(level).Run(source, target, most);
     for (ParetoRoute& r : routes) {
       if (r.level != level) continue;
       const auto it = std::lower_bound(paths.begin(), paths.end(), r.cost,

@@ -9,6 +9,7 @@
 #include "absl/status/status.h"
 #include "router/base/interrupt.h"
 #include "router/search/boa_star.h"
+#include "router/search/contraction_hierarchy.h"
 #include "router/search/pareto_ch.h"
 #include "router/search/routing_data.h"
 #include "router/network/speed_levels.h"
@@ -29,9 +30,16 @@ class ParetoRouter {
  public:
   explicit ParetoRouter(const RoutingData& data);
 
-  // Between any two nodes, by the Pareto CH (upward + core searches).
+  // Between any two nodes: exact sets by BOA* with the CHs' one-to-all bounds, or by the Pareto CH
+  // (upward + core searches), as node_pair_search() says; epsilon > 0 always takes the Pareto CH.
   std::vector<ParetoRoute> Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance,
                                   double epsilon = 0, bool with_paths = false);
+
+  // kAuto: BOA* when a level's Pareto CH kept a core (its searches then spend their time in the
+  // core's dense label sets), else the Pareto CH (fully contracted, microseconds).
+  enum class NodePairSearch { kAuto, kParetoCh, kBoaStar };
+  void set_node_pair_search(NodePairSearch s) { node_pair_search_ = s; }
+  bool UsesBoaStar() const;
   // Between two stations, from the precomputed station pairs when the data set has them, else
   // from the stations' trees: every route within station_sets_budget(). With paths from pairs,
   // each level's paths come from one BOA* search cut at that level's most energy.
@@ -63,13 +71,23 @@ class ParetoRouter {
  private:
   void MapToBase(uint32_t level, std::vector<PathStep>* steps) const;
   std::vector<ParetoRoute> PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths);
+  std::vector<ParetoRoute> ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, double epsilon,
+                                    bool with_paths);
+  std::vector<ParetoRoute> BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, bool with_paths);
+  BoaStarSearch& Boa(uint32_t level);
   std::vector<ParetoRoute> TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths);
   std::vector<SearchTree> EndTrees(uint32_t node, uint64_t energy_budget_mwh, bool forward);
 
   const RoutingData& data_;
   std::vector<LevelNetwork> levels_;
   std::vector<ParetoChQuery> queries_;
-  std::vector<std::unique_ptr<BoaStarSearch>> boa_;  // per level, made on first use (paths from pairs)
+  std::vector<std::unique_ptr<BoaStarSearch>> boa_;  // per level, made on first use
+  NodePairSearch node_pair_search_ = NodePairSearch::kAuto;
+  // BOA*'s bounds: time and energy to `bounds_target_` from every node, by the CHs' sweeps.
+  ContractionHierarchyQuery time_query_, energy_query_;
+  uint32_t bounds_target_ = ~uint32_t{0};
+  std::vector<uint64_t> time_bound_, energy_bound_;
+  const Interrupt* interrupt_ = nullptr;
   absl::Status interrupted_;
 };
 

@@ -180,6 +180,178 @@ void WriteText(const fs::path& path, const std::string& text) {
   out << text;
 }
 
+// OUT/grid.txt: the planned runs, one a line.
+void WriteGridFile(const std::vector<RunSpec>& runs, const std::string& out_dir) {
+  std::ostringstream grid;
+  grid << "# name strategy penetration seed statistics statistics_source\n";
+  for (const RunSpec& r : runs) {
+    grid << r.name << ' ' << r.strategy << ' ' << absl::StrFormat("%.6g", r.penetration) << ' ' << r.seed << ' '
+         << (r.statistics ? "true" : "false") << ' ' << (r.statistics_source.empty() ? "-" : r.statistics_source)
+         << '\n';
+  }
+  WriteText(fs::path(out_dir) / "grid.txt", grid.str());
+}
+
+// RunGrid's state between its steps: which runs are done, failed, waiting and running, and the
+// progress reported so far.
+class GridRunner {
+ public:
+  GridRunner(const std::vector<RunSpec>& runs, const ExperimentConfig& config, const std::string& out_dir,
+             const std::function<void(const GridProgress&)>& progress);
+
+  bool has_pending() const { return !pending_.empty(); }
+  // Starts and waits for runs until every run has finished or failed.
+  absl::StatusOr<GridOutcome> Run();
+
+ private:
+  void StartReady();
+  void FailOrphans();
+  absl::Status WaitForOne();
+  void Report(const std::string& last, bool failed);
+  void Fail(const RunSpec& r, const std::string& why);
+
+  const ExperimentConfig& config_;
+  const std::string& out_dir_;
+  const std::function<void(const GridProgress&)>& progress_;
+  GridOutcome outcome_;
+  std::set<std::string> ok_;      // runs whose summary.json exists
+  std::set<std::string> broken_;  // runs that failed now
+  std::vector<const RunSpec*> pending_;
+  std::map<pid_t, const RunSpec*> running_;
+  std::chrono::steady_clock::time_point start_;
+  GridProgress state_;
+  int finished_here_ = 0;
+};
+
+// Runs done earlier count as skipped; the rest wait.
+GridRunner::GridRunner(const std::vector<RunSpec>& runs, const ExperimentConfig& config, const std::string& out_dir,
+                       const std::function<void(const GridProgress&)>& progress)
+    : config_(config), out_dir_(out_dir), progress_(progress) {
+  outcome_.total = static_cast<int>(runs.size());
+  for (const RunSpec& r : runs) {
+    if (RunIsDone(out_dir, r.name)) {
+      ok_.insert(r.name);
+      ++outcome_.skipped;
+    } else {
+      pending_.push_back(&r);
+    }
+  }
+}
+
+absl::StatusOr<GridOutcome> GridRunner::Run() {
+  start_ = std::chrono::steady_clock::now();
+  state_.total = outcome_.total;
+  state_.skipped = outcome_.skipped;
+  state_.done = outcome_.skipped;
+  Report("", false);
+  while (!pending_.empty() || !running_.empty()) {
+    StartReady();
+    state_.running = static_cast<int>(running_.size());
+    if (running_.empty()) {
+      if (!pending_.empty()) FailOrphans();
+      break;
+    }
+    if (absl::Status s = WaitForOne(); !s.ok()) return s;
+  }
+  return outcome_;
+}
+
+// Starts what can start, up to config_.jobs at once; a run waits for its statistics source.
+void GridRunner::StartReady() {
+  for (auto it = pending_.begin(); it != pending_.end() && static_cast<int>(running_.size()) < config_.jobs;) {
+    const RunSpec& r = **it;
+    if (r.statistics && broken_.count(r.statistics_source) > 0) {
+      Fail(r, absl::StrCat("its statistics source ", r.statistics_source, " failed"));
+      Report(r.name, true);
+      it = pending_.erase(it);
+      continue;
+    }
+    if (r.statistics && ok_.count(r.statistics_source) == 0) {
+      ++it;
+      continue;
+    }
+    const fs::path dir = RunDir(out_dir_, r.name);
+    std::error_code e;
+    fs::create_directories(dir, e);
+    fs::remove(dir / "failed.txt", e);
+    const std::vector<std::string> argv = FleetCommand(r, config_, out_dir_);
+    WriteText(dir / "command.txt", absl::StrJoin(argv, " ") + "\n");
+    fs::remove(dir / "fleet.log", e);
+    const pid_t pid = Spawn(argv, "", (dir / "fleet.log").string());
+    if (pid < 0) {
+      Fail(r, "fork failed");
+      Report(r.name, true);
+    } else {
+      running_.emplace(pid, &r);
+      spdlog::debug("started {} (pid {})", r.name, pid);
+    }
+    it = pending_.erase(it);
+  }
+}
+
+// Only runs whose sources are neither done nor running are left: cannot happen with ExpandGrid's
+// order, but a hand-made list could; fail them instead of spinning.
+void GridRunner::FailOrphans() {
+  for (const RunSpec* r : pending_) {
+    Fail(*r, absl::StrCat("its statistics source ", r->statistics_source, " is not in the grid"));
+  }
+  pending_.clear();
+  Report("", true);
+}
+
+// Waits for one child; one of ours counts as succeeded only with its summary.json.
+absl::Status GridRunner::WaitForOne() {
+  int status = 0;
+  const pid_t pid = waitpid(-1, &status, 0);
+  if (pid < 0) {
+    if (errno == EINTR) return absl::OkStatus();
+    return absl::InternalError("waitpid failed");
+  }
+  const auto it = running_.find(pid);
+  if (it == running_.end()) return absl::OkStatus();  // not one of ours
+  const RunSpec& r = *it->second;
+  running_.erase(it);
+  state_.running = static_cast<int>(running_.size());
+  const int code = ExitCode(status);
+  if (code != 0) {
+    Fail(r, DescribeExit(code) + "; see fleet.log");
+    Report(r.name, true);
+  } else if (!RunIsDone(out_dir_, r.name)) {
+    Fail(r, "evr-fleet exited 0 but wrote no summary.json");
+    Report(r.name, true);
+  } else {
+    ok_.insert(r.name);
+    ++outcome_.succeeded;
+    ++state_.done;
+    ++finished_here_;
+    Report(r.name, false);
+  }
+  return absl::OkStatus();
+}
+
+void GridRunner::Report(const std::string& last, bool failed) {
+  state_.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  state_.last = last;
+  state_.last_failed = failed;
+  const int remaining = state_.total - state_.done;
+  // Runs in flight finish in parallel, so the rate is runs per wall second, not per run.
+  state_.eta_s = finished_here_ > 0 ? state_.elapsed_s / finished_here_ * remaining : -1;
+  if (progress_) progress_(state_);
+}
+
+// Records the failure in the outcome and in the run's failed.txt.
+void GridRunner::Fail(const RunSpec& r, const std::string& why) {
+  broken_.insert(r.name);
+  outcome_.failed.emplace_back(r.name, why);
+  std::error_code e;
+  fs::create_directories(RunDir(out_dir_, r.name), e);
+  WriteText(fs::path(RunDir(out_dir_, r.name)) / "failed.txt", why + "\n");
+  spdlog::warn("run {} failed: {}", r.name, why);
+  ++state_.failed;
+  ++state_.done;
+  ++finished_here_;
+}
+
 }  // namespace
 
 int RunProcess(const std::vector<std::string>& argv, const std::string& cwd, const std::string& log_path) {
@@ -199,134 +371,13 @@ absl::StatusOr<GridOutcome> RunGrid(const std::vector<RunSpec>& runs, const Expe
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "runs", ec);
   if (ec) return absl::FailedPreconditionError(absl::StrCat("cannot create ", out_dir, "/runs: ", ec.message()));
-  {
-    std::ostringstream grid;
-    grid << "# name strategy penetration seed statistics statistics_source\n";
-    for (const RunSpec& r : runs) {
-      grid << r.name << ' ' << r.strategy << ' ' << absl::StrFormat("%.6g", r.penetration) << ' ' << r.seed << ' '
-           << (r.statistics ? "true" : "false") << ' ' << (r.statistics_source.empty() ? "-" : r.statistics_source)
-           << '\n';
-    }
-    WriteText(fs::path(out_dir) / "grid.txt", grid.str());
-  }
-
-  GridOutcome outcome;
-  outcome.total = static_cast<int>(runs.size());
-  std::set<std::string> ok;      // runs whose summary.json exists
-  std::set<std::string> broken;  // runs that failed now
-  std::vector<const RunSpec*> pending;
-  for (const RunSpec& r : runs) {
-    if (RunIsDone(out_dir, r.name)) {
-      ok.insert(r.name);
-      ++outcome.skipped;
-    } else {
-      pending.push_back(&r);
-    }
-  }
-  if (!pending.empty() && access(config.fleet.c_str(), X_OK) != 0) {
+  WriteGridFile(runs, out_dir);
+  GridRunner runner(runs, config, out_dir, progress);
+  if (runner.has_pending() && access(config.fleet.c_str(), X_OK) != 0) {
     return absl::FailedPreconditionError(absl::StrCat("evr-fleet not found or not executable: '", config.fleet,
                                                       "' (give fleet = PATH or --fleet PATH)"));
   }
-
-  const auto start = std::chrono::steady_clock::now();
-  GridProgress state;
-  state.total = outcome.total;
-  state.skipped = outcome.skipped;
-  state.done = outcome.skipped;
-  int finished_here = 0;
-  auto report = [&](const std::string& last, bool failed) {
-    state.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    state.last = last;
-    state.last_failed = failed;
-    const int remaining = state.total - state.done;
-    // Runs in flight finish in parallel, so the rate is runs per wall second, not per run.
-    state.eta_s = finished_here > 0 ? state.elapsed_s / finished_here * remaining : -1;
-    if (progress) progress(state);
-  };
-  auto fail = [&](const RunSpec& r, const std::string& why) {
-    broken.insert(r.name);
-    outcome.failed.emplace_back(r.name, why);
-    std::error_code e;
-    fs::create_directories(RunDir(out_dir, r.name), e);
-    WriteText(fs::path(RunDir(out_dir, r.name)) / "failed.txt", why + "\n");
-    spdlog::warn("run {} failed: {}", r.name, why);
-    ++state.failed;
-    ++state.done;
-    ++finished_here;
-  };
-  report("", false);
-
-  std::map<pid_t, const RunSpec*> running;
-  while (!pending.empty() || !running.empty()) {
-    // Start what can start; a run waits for its statistics source.
-    for (auto it = pending.begin(); it != pending.end() && static_cast<int>(running.size()) < config.jobs;) {
-      const RunSpec& r = **it;
-      if (r.statistics && broken.count(r.statistics_source) > 0) {
-        fail(r, absl::StrCat("its statistics source ", r.statistics_source, " failed"));
-        report(r.name, true);
-        it = pending.erase(it);
-        continue;
-      }
-      if (r.statistics && ok.count(r.statistics_source) == 0) {
-        ++it;
-        continue;
-      }
-      const fs::path dir = RunDir(out_dir, r.name);
-      std::error_code e;
-      fs::create_directories(dir, e);
-      fs::remove(dir / "failed.txt", e);
-      const std::vector<std::string> argv = FleetCommand(r, config, out_dir);
-      WriteText(dir / "command.txt", absl::StrJoin(argv, " ") + "\n");
-      fs::remove(dir / "fleet.log", e);
-      const pid_t pid = Spawn(argv, "", (dir / "fleet.log").string());
-      if (pid < 0) {
-        fail(r, "fork failed");
-        report(r.name, true);
-      } else {
-        running.emplace(pid, &r);
-        spdlog::debug("started {} (pid {})", r.name, pid);
-      }
-      it = pending.erase(it);
-    }
-    state.running = static_cast<int>(running.size());
-    if (running.empty()) {
-      if (!pending.empty()) {
-        // Only runs whose sources are neither done nor running: cannot happen with ExpandGrid's
-        // order, but a hand-made list could; fail them instead of spinning.
-        for (const RunSpec* r : pending) fail(*r, absl::StrCat("its statistics source ", r->statistics_source,
-                                                              " is not in the grid"));
-        pending.clear();
-        report("", true);
-      }
-      break;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      return absl::InternalError("waitpid failed");
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;  // not one of ours
-    const RunSpec& r = *it->second;
-    running.erase(it);
-    state.running = static_cast<int>(running.size());
-    const int code = ExitCode(status);
-    if (code != 0) {
-      fail(r, DescribeExit(code) + "; see fleet.log");
-      report(r.name, true);
-    } else if (!RunIsDone(out_dir, r.name)) {
-      fail(r, "evr-fleet exited 0 but wrote no summary.json");
-      report(r.name, true);
-    } else {
-      ok.insert(r.name);
-      ++outcome.succeeded;
-      ++state.done;
-      ++finished_here;
-      report(r.name, false);
-    }
-  }
-  return outcome;
+  return runner.Run();
 }
 
 }  // namespace evr

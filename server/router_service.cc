@@ -216,6 +216,105 @@ void FillStats(const PlanStats& s, double search_ms, uint64_t csdb_calls, router
   out->set_csdb_calls(csdb_calls);
 }
 
+// The stations the request's filter excludes (by power, by name); no flags when it excludes none.
+absl::Status ApplyStationFilter(const routerpb::StationFilter& filter, const RoadNetworkView& net,
+                                PlanRequest* plan_req) {
+  if (!(filter.min_power_kw() >= 0) || !std::isfinite(filter.min_power_kw())) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("station_filter.min_power_kw must be >= 0, got ", filter.min_power_kw()));
+  }
+  if (filter.min_power_kw() > 0 || filter.exclude_stations_size() > 0) {
+    plan_req->station_excluded.assign(net.station_count(), false);
+    for (uint32_t s = 0; s < net.station_count(); ++s) {
+      if (static_cast<double>(net.station_max_kw[s]) < filter.min_power_kw()) plan_req->station_excluded[s] = true;
+    }
+    for (const std::string& name : filter.exclude_stations()) {
+      absl::StatusOr<uint32_t> s = ParseStation(name, net.station_count());
+      if (!s.ok()) return absl::Status(s.status().code(), absl::StrCat("station_filter: ", s.status().message()));
+      plan_req->station_excluded[*s] = true;
+    }
+  }
+  return absl::OkStatus();
+}
+
+// The planner's request from the call's, between the resolved origin and destination; the first
+// invalid field's error otherwise (in the order of the checks below).
+absl::StatusOr<PlanRequest> ToPlanRequest(const routerpb::PlanChargingRouteRequest& req, const RoadNetworkView& net,
+                                          const Resolved& from, const Resolved& to) {
+  PlanRequest plan_req;
+  plan_req.origin = from.node;
+  plan_req.origin_station = from.station;
+  plan_req.destination = to.node;
+  plan_req.with_paths = true;
+  if (absl::Status s = CheckFinite(req.departure_time(), "departure_time"); !s.ok()) return s;
+  if (req.departure_time() < 0) return absl::InvalidArgumentError("departure_time must be >= 0 (0: now)");
+  plan_req.departure_s = req.departure_time() == 0 ? WallClockSeconds() : req.departure_time();
+  absl::StatusOr<Vehicle> car = ToVehicle(req.vehicle());
+  if (!car.ok()) return car.status();
+  plan_req.vehicle = *std::move(car);
+  absl::StatusOr<Strategy> strategy = ToStrategy(req.strategy());
+  if (!strategy.ok()) return strategy.status();
+  plan_req.strategy = *strategy;
+  if (absl::Status s = ApplyStationFilter(req.station_filter(), net, &plan_req); !s.ok()) return s;
+  return plan_req;
+}
+
+// The legs of `plan` into `resp`, each with its route's numbers and the requested geometry.
+absl::Status FillLegs(const RoutingData& data, const Plan& plan, const routerpb::GeometryOptions& geometry,
+                      double* length_m, double* energy_kwh, routerpb::PlanChargingRouteResponse* resp) {
+  for (const PlanLeg& leg : plan.legs) {
+    routerpb::Leg* out = resp->add_legs();
+    if (absl::Status s =
+            FillRoute(data, leg.from_node, leg.cost, leg.level, leg.steps, geometry, out->mutable_route());
+        !s.ok()) {
+      return s;
+    }
+    out->set_departure_time(leg.departure_s);
+    out->set_arrival_time(leg.arrival_s);
+    out->set_soc_start(leg.soc_start);
+    out->set_soc_end(leg.soc_end);
+    *length_m += out->route().length_m();
+    *energy_kwh += out->route().energy_kwh();
+  }
+  return absl::OkStatus();
+}
+
+void FillStops(const RoadNetworkView& n, const Plan& plan, const Vehicle& car,
+               routerpb::PlanChargingRouteResponse* resp) {
+  for (const PlanStop& stop_at : plan.stops) {
+    routerpb::Stop* out = resp->add_stops();
+    const uint32_t s = stop_at.station;
+    out->set_station(StationName(s));
+    SetLatLng(FromFixed(n.station_coord[s]), out->mutable_location());
+    out->set_max_power_kw(static_cast<double>(n.station_max_kw[s]));
+    out->set_charge_points(n.station_points[s]);
+    out->set_arrival_time(stop_at.arrival_s);
+    out->set_expected_wait_s(stop_at.wait_s);
+    out->set_soc_in(stop_at.soc_in);
+    out->set_soc_out(stop_at.soc_out);
+    out->set_charge_s(stop_at.charge_s);
+    out->set_energy_kwh(car.KwhOfSoc(stop_at.soc_out - stop_at.soc_in));
+    out->set_departure_time(stop_at.departure_s);
+  }
+}
+
+// Legs, stops and totals of an ok plan (not the stats).
+absl::Status FillPlan(const RoutingData& data, const Plan& plan, const Vehicle& car,
+                      const routerpb::GeometryOptions& geometry, routerpb::PlanChargingRouteResponse* resp) {
+  double length_m = 0, energy_kwh = 0;
+  if (absl::Status s = FillLegs(data, plan, geometry, &length_m, &energy_kwh, resp); !s.ok()) return s;
+  FillStops(data.network, plan, car, resp);
+  routerpb::PlanTotals* totals = resp->mutable_totals();
+  totals->set_driving_s(plan.driving_s);
+  totals->set_waiting_s(plan.waiting_s);
+  totals->set_charging_s(plan.charging_s);
+  totals->set_total_s(plan.total_s);
+  totals->set_length_m(length_m);
+  totals->set_energy_kwh(energy_kwh);
+  totals->set_arrival_time(plan.arrival_s);
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 // The per-thread query objects of one worker.
@@ -381,6 +480,37 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
   return call;
 }
 
+// The CSDB a plan asks for its waits: none (`stub` left empty) unless csdb.enabled; with it, the
+// request's address or the server's default, and the oracle's options. `fallback_now`: waits are
+// wanted but there is no CSDB to ask, and the request allows zero waits instead.
+absl::Status RouterService::ChooseCsdb(const routerpb::CsdbOptions& csdb,
+                                       std::chrono::system_clock::time_point call_deadline,
+                                       std::shared_ptr<csdb::v1::Csdb::Stub>* stub, CsdbOracle::Options* oracle_options,
+                                       bool* fallback_now) {
+  if (!csdb.enabled()) return absl::OkStatus();
+  const std::string& address = csdb.address().empty() ? options_.csdb_address : csdb.address();
+  if (csdb.has_now()) {
+    if (absl::Status s = CheckFinite(csdb.now(), "csdb.now"); !s.ok()) return s;
+    oracle_options->now = csdb.now();
+  }
+  if (address.empty()) {
+    if (!csdb.fallback_to_zero_waits()) {
+      return absl::InvalidArgumentError(
+          "csdb.enabled needs csdb.address: this router-server was started without --csdb");
+    }
+    *fallback_now = true;
+  } else {
+    *stub = csdb_.Get(address);
+  }
+  oracle_options->scenario = csdb.scenario();
+  if (!oracle_options->scenario.empty() && !absl::StartsWith(oracle_options->scenario, "scenarios/")) {
+    oracle_options->scenario = absl::StrCat("scenarios/", oracle_options->scenario);
+  }
+  oracle_options->use_statistics = csdb.use_statistics();
+  oracle_options->deadline = std::min(call_deadline, std::chrono::system_clock::now() + kMaxCsdbBudget);
+  return absl::OkStatus();
+}
+
 grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerContext* ctx,
                                                            const routerpb::PlanChargingRouteRequest* req,
                                                            routerpb::PlanChargingRouteResponse* resp) {
@@ -396,147 +526,66 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
   if (!from.ok()) return fail(from.status());
   absl::StatusOr<Resolved> to = Resolve(net, snapper_, req->destination(), *snap_m, "destination");
   if (!to.ok()) return fail(to.status());
-
-  PlanRequest plan_req;
-  plan_req.origin = from->node;
-  plan_req.origin_station = from->station;
-  plan_req.destination = to->node;
-  plan_req.with_paths = true;
-  if (absl::Status s = CheckFinite(req->departure_time(), "departure_time"); !s.ok()) return fail(s);
-  if (req->departure_time() < 0) return fail(absl::InvalidArgumentError("departure_time must be >= 0 (0: now)"));
-  plan_req.departure_s = req->departure_time() == 0 ? WallClockSeconds() : req->departure_time();
-  absl::StatusOr<Vehicle> car = ToVehicle(req->vehicle());
-  if (!car.ok()) return fail(car.status());
-  plan_req.vehicle = *std::move(car);
-  absl::StatusOr<Strategy> strategy = ToStrategy(req->strategy());
-  if (!strategy.ok()) return fail(strategy.status());
-  plan_req.strategy = *strategy;
-
-  const routerpb::StationFilter& filter = req->station_filter();
-  if (!(filter.min_power_kw() >= 0) || !std::isfinite(filter.min_power_kw())) {
-    return fail(absl::InvalidArgumentError(
-        absl::StrCat("station_filter.min_power_kw must be >= 0, got ", filter.min_power_kw())));
-  }
-  if (filter.min_power_kw() > 0 || filter.exclude_stations_size() > 0) {
-    plan_req.station_excluded.assign(net.station_count(), false);
-    for (uint32_t s = 0; s < net.station_count(); ++s) {
-      if (static_cast<double>(net.station_max_kw[s]) < filter.min_power_kw()) plan_req.station_excluded[s] = true;
-    }
-    for (const std::string& name : filter.exclude_stations()) {
-      absl::StatusOr<uint32_t> s = ParseStation(name, net.station_count());
-      if (!s.ok()) return fail(absl::Status(s.status().code(), absl::StrCat("station_filter: ", s.status().message())));
-      plan_req.station_excluded[*s] = true;
-    }
-  }
-
-  const routerpb::CsdbOptions& csdb = req->csdb();
+  absl::StatusOr<PlanRequest> plan_req = ToPlanRequest(*req, net, *from, *to);
+  if (!plan_req.ok()) return fail(plan_req.status());
   std::shared_ptr<csdb::v1::Csdb::Stub> stub;
   CsdbOracle::Options oracle_options;
-  bool fallback_now = false;  // waits wanted, but no CSDB to ask and the request allows zeros
-  if (csdb.enabled()) {
-    const std::string& address = csdb.address().empty() ? options_.csdb_address : csdb.address();
-    if (csdb.has_now()) {
-      if (absl::Status s = CheckFinite(csdb.now(), "csdb.now"); !s.ok()) return fail(s);
-      oracle_options.now = csdb.now();
-    }
-    if (address.empty()) {
-      if (!csdb.fallback_to_zero_waits()) {
-        return fail(absl::InvalidArgumentError(
-            "csdb.enabled needs csdb.address: this router-server was started without --csdb"));
-      }
-      fallback_now = true;
-    } else {
-      stub = csdb_.Get(address);
-    }
-    oracle_options.scenario = csdb.scenario();
-    if (!oracle_options.scenario.empty() && !absl::StartsWith(oracle_options.scenario, "scenarios/")) {
-      oracle_options.scenario = absl::StrCat("scenarios/", oracle_options.scenario);
-    }
-    oracle_options.use_statistics = csdb.use_statistics();
-    oracle_options.deadline = std::min(call->deadline(), std::chrono::system_clock::now() + kMaxCsdbBudget);
+  bool fallback_now = false;
+  if (absl::Status s = ChooseCsdb(req->csdb(), call->deadline(), &stub, &oracle_options, &fallback_now); !s.ok()) {
+    return fail(s);
   }
   FillSnapped(*from, resp->mutable_origin());
   FillSnapped(*to, resp->mutable_destination());
-  resp->set_strategy(StrategyName(plan_req.strategy));
+  resp->set_strategy(StrategyName(plan_req->strategy));
   resp->set_waits_fallback(fallback_now);
-
-  Submit([this, call, req, resp, plan_req = std::move(plan_req), stub = std::move(stub), oracle_options,
-          fallback = csdb.fallback_to_zero_waits()](Worker& w) mutable {
-    CallInterrupt& interrupt = call->interrupt();
-    const auto stop = [&](const absl::Status& s) {
-      if (s.code() == absl::StatusCode::kDeadlineExceeded || s.code() == absl::StatusCode::kCancelled) {
-        interrupted_.fetch_add(1, std::memory_order_relaxed);
-      }
-      call->Finish(ToGrpc(s));
-    };
-    if (absl::Status s = interrupt.Check(); !s.ok()) return stop(s);
-    const auto start = std::chrono::steady_clock::now();
-    plan_req.interrupt = &interrupt;
-    std::optional<CsdbOracle> oracle;
-    if (stub) {
-      oracle.emplace(stub.get(), oracle_options);
-      if (!fallback) interrupt.set_oracle(&*oracle);
-    }
-    const ZeroOracle zero;
-    absl::StatusOr<Plan> plan = w.planner.PlanTrip(plan_req, oracle ? static_cast<const WaitingOracle&>(*oracle) : zero);
-    interrupt.set_oracle(nullptr);
-    if (absl::Status s = interrupt.CheckCall(); !s.ok()) return stop(s);
-    if (oracle && !oracle->failed().ok()) {
-      if (!fallback) return stop(oracle->failed());
-      // Waits asked before the failure may be real and later ones zero: plan again on zeros
-      // alone so that the answer is one consistent zero-wait plan.
-      resp->set_waits_fallback(true);
-      plan = w.planner.PlanTrip(plan_req, zero);
-    }
-    if (!plan.ok()) return stop(plan.status());
-    if (plan->status == PlanStatus::kUnreachable) {
-      return stop(absl::FailedPreconditionError(absl::StrCat("unreachable: ", plan->reason)));
-    }
-    const RoadNetworkView& n = data_.network;
-    double length_m = 0, energy_kwh = 0;
-    for (const PlanLeg& leg : plan->legs) {
-      routerpb::Leg* out = resp->add_legs();
-      if (absl::Status s = FillRoute(data_, leg.from_node, leg.cost, leg.level, leg.steps, req->geometry(),
-                                     out->mutable_route());
-          !s.ok()) {
-        return stop(s);
-      }
-      out->set_departure_time(leg.departure_s);
-      out->set_arrival_time(leg.arrival_s);
-      out->set_soc_start(leg.soc_start);
-      out->set_soc_end(leg.soc_end);
-      length_m += out->route().length_m();
-      energy_kwh += out->route().energy_kwh();
-    }
-    for (const PlanStop& stop_at : plan->stops) {
-      routerpb::Stop* out = resp->add_stops();
-      const uint32_t s = stop_at.station;
-      out->set_station(StationName(s));
-      SetLatLng(FromFixed(n.station_coord[s]), out->mutable_location());
-      out->set_max_power_kw(static_cast<double>(n.station_max_kw[s]));
-      out->set_charge_points(n.station_points[s]);
-      out->set_arrival_time(stop_at.arrival_s);
-      out->set_expected_wait_s(stop_at.wait_s);
-      out->set_soc_in(stop_at.soc_in);
-      out->set_soc_out(stop_at.soc_out);
-      out->set_charge_s(stop_at.charge_s);
-      out->set_energy_kwh(plan_req.vehicle.KwhOfSoc(stop_at.soc_out - stop_at.soc_in));
-      out->set_departure_time(stop_at.departure_s);
-    }
-    routerpb::PlanTotals* totals = resp->mutable_totals();
-    totals->set_driving_s(plan->driving_s);
-    totals->set_waiting_s(plan->waiting_s);
-    totals->set_charging_s(plan->charging_s);
-    totals->set_total_s(plan->total_s);
-    totals->set_length_m(length_m);
-    totals->set_energy_kwh(energy_kwh);
-    totals->set_arrival_time(plan->arrival_s);
-    FillStats(plan->stats,
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
-              oracle ? oracle->calls() : 0, resp->mutable_stats());
-    call->Finish(grpc::Status::OK);
+  Submit([this, call, req, resp, plan_req = *std::move(plan_req), stub = std::move(stub), oracle_options,
+          fallback = req->csdb().fallback_to_zero_waits()](Worker& w) mutable {
+    RunPlan(w, call, *req, plan_req, stub.get(), oracle_options, fallback, resp);
   });
   return call;
+}
+
+// On a worker: the plan (again on zero waits if the CSDB failed and the request allows that),
+// then the answer.
+void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingRouteRequest& req,
+                            PlanRequest& plan_req, csdb::v1::Csdb::Stub* stub,
+                            const CsdbOracle::Options& oracle_options, bool fallback,
+                            routerpb::PlanChargingRouteResponse* resp) {
+  CallInterrupt& interrupt = call->interrupt();
+  const auto stop = [&](const absl::Status& s) {
+    if (s.code() == absl::StatusCode::kDeadlineExceeded || s.code() == absl::StatusCode::kCancelled) {
+      interrupted_.fetch_add(1, std::memory_order_relaxed);
+    }
+    call->Finish(ToGrpc(s));
+  };
+  if (absl::Status s = interrupt.Check(); !s.ok()) return stop(s);
+  const auto start = std::chrono::steady_clock::now();
+  plan_req.interrupt = &interrupt;
+  std::optional<CsdbOracle> oracle;
+  if (stub != nullptr) {
+    oracle.emplace(stub, oracle_options);
+    if (!fallback) interrupt.set_oracle(&*oracle);
+  }
+  const ZeroOracle zero;
+  absl::StatusOr<Plan> plan =
+      w.planner.PlanTrip(plan_req, oracle ? static_cast<const WaitingOracle&>(*oracle) : zero);
+  interrupt.set_oracle(nullptr);
+  if (absl::Status s = interrupt.CheckCall(); !s.ok()) return stop(s);
+  if (oracle && !oracle->failed().ok()) {
+    if (!fallback) return stop(oracle->failed());
+    // Waits asked before the failure may be real and later ones zero: plan again on zeros
+    // alone so that the answer is one consistent zero-wait plan.
+    resp->set_waits_fallback(true);
+    plan = w.planner.PlanTrip(plan_req, zero);
+  }
+  if (!plan.ok()) return stop(plan.status());
+  if (plan->status == PlanStatus::kUnreachable) {
+    return stop(absl::FailedPreconditionError(absl::StrCat("unreachable: ", plan->reason)));
+  }
+  if (absl::Status s = FillPlan(data_, *plan, plan_req.vehicle, req.geometry(), resp); !s.ok()) return stop(s);
+  FillStats(plan->stats, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
+            oracle ? oracle->calls() : 0, resp->mutable_stats());
+  call->Finish(grpc::Status::OK);
 }
 
 }  // namespace evr::server

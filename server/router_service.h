@@ -4,6 +4,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -14,9 +15,11 @@
 #include <thread>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "proto/router.grpc.pb.h"
 #include "router/storage/dataset.h"
 #include "router/network/node_snap.h"
+#include "router/planner/planner.h"
 #include "router/search/routing_data.h"
 #include "router/planner/station_distances.h"
 #include "server/csdb_oracle.h"
@@ -68,6 +71,14 @@ class RouterService final : public routerpb::Router::CallbackService {
 
   void Submit(Job job);
   void WorkerLoop();
+  // PlanChargingRoute's steps: on the gRPC thread, which CSDB to ask for waits (if any); on a
+  // worker, the plan and the answer.
+  absl::Status ChooseCsdb(const routerpb::CsdbOptions& csdb, std::chrono::system_clock::time_point call_deadline,
+                          std::shared_ptr<csdb::v1::Csdb::Stub>* stub, CsdbOracle::Options* oracle_options,
+                          bool* fallback_now);
+  void RunPlan(Worker& w, Call* call, const routerpb::PlanChargingRouteRequest& req, PlanRequest& plan_req,
+               csdb::v1::Csdb::Stub* stub, const CsdbOracle::Options& oracle_options, bool fallback,
+               routerpb::PlanChargingRouteResponse* resp);
 
   const DataSet& dataset_;
   const RoutingData& data_;

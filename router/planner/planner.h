@@ -147,10 +147,8 @@ class Planner {
   absl::StatusOr<Plan> PlanTrip(const PlanRequest& request, const WaitingOracle& oracle);
 
  private:
-  struct Context;
-  std::vector<ParetoRoute> EdgeRoutes(Context& ctx, uint32_t from, uint32_t to, uint64_t budget_mwh,
-                                      bool with_paths);
-  void Finish(Context& ctx, uint32_t dest_label, Plan* plan);
+  // One PlanTrip's search state and steps (router/planner/plan_search.h).
+  class PlanSearch;
 
   // Least time or least energy (over all alternatives, so a lower bound for every level) from
   // `source` to every node, by Dijkstra. Stops once the distance exceeds `bound` or once

@@ -10,6 +10,7 @@
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "proto/router.grpc.pb.h"
+#include "router/tools/flags.h"
 
 namespace evr {
 namespace {
@@ -55,50 +57,46 @@ struct Args {
 
 absl::Status Usage(const std::string& message) { return absl::InvalidArgumentError(message); }
 
-absl::StatusOr<Args> ParseArgs(int argc, char** argv) {
-  Args a;
-  static const char* const kValued[] = {"--from",   "--to",      "--depart", "--battery", "--preset",
-                                        "--soc",    "--reserve", "--strategy", "--min-kw", "--csdb",
-                                        "--scenario", "--geojson", "--budget",  "--epsilon"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto value = [&]() -> absl::StatusOr<std::string> {
-      if (i + 1 >= argc) return Usage(absl::StrCat(arg, " needs a value"));
-      return std::string(argv[++i]);
-    };
-    if (arg == "--help" || arg == "-h") return absl::CancelledError("");
-    if (arg == "--router" || arg == "--deadline-ms") {
-      absl::StatusOr<std::string> v = value();
-      if (!v.ok()) return v.status();
-      if (arg == "--router") {
-        a.router = *v;
-      } else if (!absl::SimpleAtoi(*v, &a.deadline_ms) || a.deadline_ms <= 0) {
-        return Usage("--deadline-ms must be a positive number of milliseconds");
-      }
-    } else if (arg == "--json") {
-      a.json = true;
-    } else if (arg == "--statistics") {
-      a.statistics = true;
-    } else if (arg == "--no-csdb") {
-      a.no_csdb = true;
-    } else if (arg == "--waits-fallback") {
-      a.waits_fallback = true;
-    } else if (arg == "--stations") {
-      a.stations = true;
-    } else if (arg == "--exclude") {
-      absl::StatusOr<std::string> v = value();
-      if (!v.ok()) return v.status();
-      a.excluded.push_back(*v);
-    } else if (std::find(std::begin(kValued), std::end(kValued), arg) != std::end(kValued)) {
-      absl::StatusOr<std::string> v = value();
-      if (!v.ok()) return v.status();
-      a.values[arg] = *v;
-    } else if (!absl::StartsWith(arg, "-") && a.command.empty()) {
-      a.command = arg;
-    } else {
-      return Usage(absl::StrCat("unknown argument '", arg, "'"));
+void AddFlags(Flags& flags, Args& a) {
+  flags.String("--router", "ADDR", &a.router, "router-server (default 127.0.0.1:50051)");
+  flags.Value("--deadline-ms", "MS", "deadline of the call (default 60000)", [&a](const std::string& v) {
+    if (!absl::SimpleAtoi(v, &a.deadline_ms) || a.deadline_ms <= 0) {
+      return absl::InvalidArgumentError("must be a positive number of milliseconds");
     }
+    return absl::OkStatus();
+  });
+  // Checked when the request is built, as before: the command decides which of them count.
+  static const char* const kValued[][3] = {
+      {"--from", "WAYPOINT", "origin"}, {"--to", "WAYPOINT", "destination"},
+      {"--depart", "EPOCH|now", "departure time"}, {"--battery", "KWH", "battery capacity"},
+      {"--preset", "NAME", "vehicle preset"}, {"--soc", "X", "initial state of charge"},
+      {"--reserve", "X", "reserve state of charge"}, {"--strategy", "NAME", "charging strategy"},
+      {"--min-kw", "KW", "slowest station to use"}, {"--csdb", "ADDR", "the CSDB for waits"},
+      {"--scenario", "S", "CSDB scenario"}, {"--geojson", "FILE", "write the routes as GeoJSON"},
+      {"--budget", "KWH", "energy budget (pareto)"}, {"--epsilon", "E", "Pareto epsilon"}};
+  for (const auto& [name, value_name, help] : kValued) {
+    flags.Value(name, value_name, help, [&a, name = std::string(name)](const std::string& v) {
+      a.values[name] = v;
+      return absl::OkStatus();
+    });
   }
+  flags.Repeated("--exclude", "stations/N", "a station not to use; repeatable", [&a](const std::string& v) {
+    a.excluded.push_back(v);
+    return absl::OkStatus();
+  });
+  flags.Switch("--json", &a.json, true, "print the response as protobuf JSON");
+  flags.Switch("--statistics", &a.statistics, true, "plan with the CSDB's statistics");
+  flags.Switch("--no-csdb", &a.no_csdb, true, "no waits");
+  flags.Switch("--waits-fallback", &a.waits_fallback, true, "zero waits if --csdb cannot be reached");
+  flags.Switch("--stations", &a.stations, true, "info: list the stations");
+  flags.Positional("COMMAND", "plan, pareto or info", [&a](const std::string& v) {
+    a.command = v;
+    return absl::OkStatus();
+  });
+}
+
+// What single flags cannot tell: the command and the flags it needs.
+absl::Status CheckArgs(const Args& a) {
   if (a.command != "plan" && a.command != "pareto" && a.command != "info") {
     return Usage(a.command.empty() ? "a command is required: plan, pareto or info"
                                    : absl::StrCat("unknown command '", a.command, "'"));
@@ -110,7 +108,7 @@ absl::StatusOr<Args> ParseArgs(int argc, char** argv) {
     return Usage("--scenario needs the CSDB (drop --no-csdb)");
   }
   if (a.values.count("--csdb") && a.no_csdb) return Usage("--csdb and --no-csdb exclude each other");
-  return a;
+  return absl::OkStatus();
 }
 
 absl::StatusOr<double> Number(const Args& a, const std::string& flag) {
@@ -321,47 +319,43 @@ void PrintInfo(const pb::DatasetInfo& d) {
 }
 
 int Run(int argc, char** argv) {
-  absl::StatusOr<Args> args = ParseArgs(argc, argv);
-  if (!args.ok()) {
-    if (!args.status().message().empty()) std::fprintf(stderr, "evr-query: %s\n", std::string(args.status().message()).c_str());
-    std::fputs(kUsage, stderr);
-    return args.status().code() == absl::StatusCode::kCancelled ? 0 : 2;
-  }
-  auto stub = pb::Router::NewStub(grpc::CreateChannel(args->router, grpc::InsecureChannelCredentials()));
+  Args args;
+  Flags flags("evr-query", kUsage);
+  AddFlags(flags, args);
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  if (absl::Status s = CheckArgs(args); !s.ok()) return flags.UsageError(s.message());
+  auto stub = pb::Router::NewStub(grpc::CreateChannel(args.router, grpc::InsecureChannelCredentials()));
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(args->deadline_ms));
-  const std::string geojson = args->values.count("--geojson") ? args->values.at("--geojson") : "";
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(args.deadline_ms));
+  const std::string geojson = args.values.count("--geojson") ? args.values.at("--geojson") : "";
 
-  if (args->command == "info") {
+  if (args.command == "info") {
     pb::GetDatasetInfoRequest req;
-    req.set_include_stations(args->stations);
+    req.set_include_stations(args.stations);
     pb::DatasetInfo resp;
     if (grpc::Status s = stub->GetDatasetInfo(&ctx, req, &resp); !s.ok()) return Failed(s);
-    if (args->json) std::printf("%s\n", Json(resp).c_str()); else PrintInfo(resp);
+    if (args.json) std::printf("%s\n", Json(resp).c_str()); else PrintInfo(resp);
     return 0;
   }
-  if (args->command == "pareto") {
+  if (args.command == "pareto") {
     pb::ComputeParetoRoutesRequest req;
-    absl::Status bad = ParseWaypoint(args->values.at("--from"), "--from", req.mutable_origin());
-    if (bad.ok()) bad = ParseWaypoint(args->values.at("--to"), "--to", req.mutable_destination());
-    if (bad.ok() && args->values.count("--budget")) {
-      absl::StatusOr<double> b = Number(*args, "--budget");
+    absl::Status bad = ParseWaypoint(args.values.at("--from"), "--from", req.mutable_origin());
+    if (bad.ok()) bad = ParseWaypoint(args.values.at("--to"), "--to", req.mutable_destination());
+    if (bad.ok() && args.values.count("--budget")) {
+      absl::StatusOr<double> b = Number(args, "--budget");
       bad = b.status();
       if (b.ok()) req.set_energy_budget_kwh(*b);
     }
-    if (bad.ok() && args->values.count("--epsilon")) {
-      absl::StatusOr<double> e = Number(*args, "--epsilon");
+    if (bad.ok() && args.values.count("--epsilon")) {
+      absl::StatusOr<double> e = Number(args, "--epsilon");
       bad = e.status();
       if (e.ok()) req.set_epsilon(*e);
     }
-    if (!bad.ok()) {
-      std::fprintf(stderr, "evr-query: %s\n%s", std::string(bad.message()).c_str(), kUsage);
-      return 2;
-    }
+    if (!bad.ok()) return flags.UsageError(bad.message());
     if (!geojson.empty()) req.mutable_geometry()->set_geojson(true);
     pb::ComputeParetoRoutesResponse resp;
     if (grpc::Status s = stub->ComputeParetoRoutes(&ctx, req, &resp); !s.ok()) return Failed(s);
-    if (args->json) std::printf("%s\n", Json(resp).c_str()); else PrintPareto(resp);
+    if (args.json) std::printf("%s\n", Json(resp).c_str()); else PrintPareto(resp);
     if (!geojson.empty()) {
       std::vector<const pb::Route*> routes;
       for (const pb::Route& r : resp.routes()) routes.push_back(&r);
@@ -372,14 +366,11 @@ int Run(int argc, char** argv) {
     }
     return 0;
   }
-  absl::StatusOr<pb::PlanChargingRouteRequest> req = PlanRequest(*args);
-  if (!req.ok()) {
-    std::fprintf(stderr, "evr-query: %s\n%s", std::string(req.status().message()).c_str(), kUsage);
-    return 2;
-  }
+  absl::StatusOr<pb::PlanChargingRouteRequest> req = PlanRequest(args);
+  if (!req.ok()) return flags.UsageError(req.status().message());
   pb::PlanChargingRouteResponse resp;
   if (grpc::Status s = stub->PlanChargingRoute(&ctx, *req, &resp); !s.ok()) return Failed(s);
-  if (args->json) std::printf("%s\n", Json(resp).c_str()); else PrintPlan(resp);
+  if (args.json) std::printf("%s\n", Json(resp).c_str()); else PrintPlan(resp);
   if (!geojson.empty()) {
     std::vector<const pb::Route*> routes;
     std::vector<const pb::Stop*> stops;

@@ -13,5 +13,5 @@ target_link_libraries(evr_experiments PUBLIC evr_base spdlog::spdlog fmt::fmt)
 evr_set_warnings(evr_experiments)
 
 add_executable(evr-experiments ${CMAKE_CURRENT_SOURCE_DIR}/experiments_main.cc)
-target_link_libraries(evr-experiments PRIVATE evr_experiments)
+target_link_libraries(evr-experiments PRIVATE evr_experiments evr_flags)
 evr_set_warnings(evr-experiments)

@@ -213,4 +213,14 @@ std::string ConfigKeysHelp() {
 )";
 }
 
+std::vector<std::string> ConfigKeys() {
+  std::vector<std::string> keys;
+  for (absl::string_view line : absl::StrSplit(ConfigKeysHelp(), '\n')) {
+    if (!absl::ConsumePrefix(&line, "  ")) continue;
+    const size_t end = line.find(" =");
+    if (end != absl::string_view::npos) keys.emplace_back(line.substr(0, end));
+  }
+  return keys;
+}
+
 }  // namespace evr

@@ -62,6 +62,9 @@ absl::Status ValidateConfig(const ExperimentConfig& config, bool need_servers);
 // The documented keys, one per line with its default, for --help.
 std::string ConfigKeysHelp();
 
+// The keys of ConfigKeysHelp(), in its order: each is also a flag of evr-experiments.
+std::vector<std::string> ConfigKeys();
+
 }  // namespace evr
 
 #endif  // EVROUTE_CLIENT_EXPERIMENTS_CONFIG_H_

@@ -2,9 +2,14 @@
 // day, several at once with --jobs) and writes OUT/report.md with the paper's five figures.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -14,6 +19,7 @@
 #include "client/experiments_report.h"
 #include "client/experiments_results.h"
 #include "router/tools/absl_fmt.h"
+#include "router/tools/flags.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
@@ -46,56 +52,67 @@ struct Args {
   bool dry_run = false;
   bool progress = true;
   std::string log_level = "info";
+  std::string config_file;
+  // Config keys given as flags ("--KEY", value), applied over the file's values once it is read.
+  std::vector<std::pair<std::string, std::string>> overrides;
 };
 
+// The boolean keys, which are also flags without a value: --KEY-WITH-DASHES / --no-KEY-WITH-DASHES.
+constexpr const char* kBooleanKeys[] = {"penetration_experiment", "statistics_experiment", "strategy_statistics"};
 
-absl::StatusOr<Args> ParseArgs(int argc, char** argv) {
-  Args a;
-  // The config file first, wherever it stands, so that flags override it.
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) != "--config") continue;
+// Every config key is a flag, with '_' or '-'; for a boolean key the dashed form is a switch.
+void AddConfigKeyFlags(Flags& flags, Args& a) {
+  for (const std::string& key : ConfigKeys()) {
+    std::string dashed = key;
+    std::replace(dashed.begin(), dashed.end(), '_', '-');
+    const bool boolean = std::find(std::begin(kBooleanKeys), std::end(kBooleanKeys), key) != std::end(kBooleanKeys);
+    std::string names = "--" + key;
+    if (boolean) {
+      for (const bool on : {true, false}) {
+        flags.Action(absl::StrCat(on ? "--" : "--no-", dashed), absl::StrCat(on ? "" : "no ", key),
+                     [&a, key, on] { a.overrides.emplace_back("--" + key, on ? "true" : "false"); });
+      }
+    } else if (dashed != key) {
+      names += ",--" + dashed;
+    }
+    flags.Value(names, "VALUE", "config key " + key, [&a, key](const std::string& v) {
+      a.overrides.emplace_back("--" + key, v);
+      return absl::OkStatus();
+    });
+  }
+}
+
+void AddFlags(Flags& flags, Args& a) {
+  flags.String("--config", "FILE", &a.config_file, "\"key = value\" lines; flags override them");
+  flags.String("--out", "DIR", &a.out, "where the runs and the report go (required)");
+  flags.String("--log-level", "LEVEL", &a.log_level, "debug, info, warn or error (default info)");
+  flags.Switch("--report-only", &a.report_only, true, "re-render DIR/report.md only");
+  flags.Switch("--dry-run", &a.dry_run, true, "list the runs, run nothing");
+  flags.Switch("--no-progress", &a.progress, false, "no progress line");
+  AddConfigKeyFlags(flags, a);
+}
+
+// The config file first, then the flags' keys over it; then what only the whole config tells.
+absl::Status Configure(Args& a) {
+  if (!a.config_file.empty()) {
     std::string text;
-    if (!ReadFile(argv[i + 1], text)) return absl::InvalidArgumentError(absl::StrCat("cannot read config ", argv[i + 1]));
+    if (!ReadFile(a.config_file, text)) {
+      return absl::InvalidArgumentError(absl::StrCat("cannot read config ", a.config_file));
+    }
     if (absl::Status s = ParseConfig(text, a.config); !s.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat(argv[i + 1], ": ", s.message()));
+      return absl::InvalidArgumentError(absl::StrCat(a.config_file, ": ", s.message()));
     }
   }
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--report-only") {
-      a.report_only = true;
-    } else if (arg == "--dry-run") {
-      a.dry_run = true;
-    } else if (arg == "--no-progress") {
-      a.progress = false;
-    } else if (arg == "--help" || arg == "-h") {
-      return absl::InvalidArgumentError("help");
-    } else if (arg == "--penetration-experiment" || arg == "--statistics-experiment" ||
-               arg == "--strategy-statistics") {
-      if (absl::Status s = SetConfigValue(a.config, arg.substr(2), "true"); !s.ok()) return s;
-    } else if (arg == "--no-penetration-experiment" || arg == "--no-statistics-experiment" ||
-               arg == "--no-strategy-statistics") {
-      if (absl::Status s = SetConfigValue(a.config, arg.substr(5), "false"); !s.ok()) return s;
-    } else if (arg.rfind("--", 0) == 0) {
-      if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(arg, " needs a value"));
-      const std::string value = argv[++i];
-      if (arg == "--config") continue;
-      if (arg == "--out") {
-        a.out = value;
-      } else if (arg == "--log-level") {
-        a.log_level = value;
-      } else if (absl::Status s = SetConfigValue(a.config, arg.substr(2), value); !s.ok()) {
-        return absl::InvalidArgumentError(absl::StrCat(arg, ": ", s.message()));
-      }
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat("unexpected argument '", arg, "'"));
+  for (const auto& [flag, value] : a.overrides) {
+    if (absl::Status s = SetConfigValue(a.config, flag.substr(2), value); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(flag, ": ", s.message()));
     }
   }
   if (a.out.empty()) return absl::InvalidArgumentError("need --out DIR");
   if (!a.report_only) {
     if (absl::Status s = ValidateConfig(a.config, !a.dry_run); !s.ok()) return s;
   }
-  return a;
+  return absl::OkStatus();
 }
 
 // evr-fleet beside this binary (both are built into build*/client/).
@@ -185,13 +202,11 @@ int Main(Args& args) {
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("evr-experiments"));
-  absl::StatusOr<evr::Args> args = evr::ParseArgs(argc, argv);
-  if (!args.ok()) {
-    const bool help = args.status().message() == "help";
-    if (!help) std::fprintf(stderr, "evr-experiments: %s\n\n", std::string(args.status().message()).c_str());
-    std::fprintf(help ? stdout : stderr, "%s%s", evr::kUsage, evr::ConfigKeysHelp().c_str());
-    return help ? 0 : 2;
-  }
-  spdlog::set_level(spdlog::level::from_str(args->log_level));
-  return evr::Main(*args);
+  evr::Args args;
+  evr::Flags flags("evr-experiments", absl::StrCat(evr::kUsage, evr::ConfigKeysHelp()));
+  evr::AddFlags(flags, args);
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  if (absl::Status s = evr::Configure(args); !s.ok()) return flags.UsageError(s.message());
+  spdlog::set_level(spdlog::level::from_str(args.log_level));
+  return evr::Main(args);
 }

@@ -9,7 +9,6 @@ evr_set_warnings(evr_fleet)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fleet_main.cc)
   add_executable(evr-fleet fleet_main.cc)
-  target_compile_definitions(evr-fleet PRIVATE EVR_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(evr-fleet PRIVATE evr_fleet)
+  target_link_libraries(evr-fleet PRIVATE evr_fleet evr_flags)
   evr_set_warnings(evr-fleet)
 endif()

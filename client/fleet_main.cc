@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -19,6 +21,7 @@
 #include "client/fleet_sim.h"
 #include "client/fleet_trips.h"
 #include "router/tools/absl_fmt.h"
+#include "router/tools/flags.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
@@ -53,91 +56,82 @@ struct Args {
   bool progress = true;
 };
 
-absl::StatusOr<double> Number(const std::string& flag, const std::string& value) {
-  double v = 0;
-  if (!absl::SimpleAtod(value, &v) || !std::isfinite(v)) {
-    return absl::InvalidArgumentError(absl::StrCat(flag, ": not a number: '", value, "'"));
-  }
-  return v;
+// A finite number in [lo, hi] for `store`; the old parser's messages.
+Flags::Setter Within(double lo, double hi, std::function<void(double)> store) {
+  return [lo, hi, store = std::move(store)](const std::string& v) {
+    double x = 0;
+    if (!absl::SimpleAtod(v, &x) || !std::isfinite(x)) {
+      return absl::InvalidArgumentError(absl::StrCat("not a number: '", v, "'"));
+    }
+    if (x < lo || x > hi) return absl::InvalidArgumentError(absl::StrCat("must be in [", lo, ", ", hi, "], got ", v));
+    store(x);
+    return absl::OkStatus();
+  };
 }
 
-absl::StatusOr<Args> Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") return absl::CancelledError("");
-    if (arg == "--no-progress") {
-      a.progress = false;
-      continue;
-    }
-    if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(arg, " needs a value"));
-    const std::string value = argv[++i];
-    auto num = [&](double lo, double hi) -> absl::StatusOr<double> {
-      absl::StatusOr<double> v = Number(arg, value);
-      if (v.ok() && (*v < lo || *v > hi)) {
-        return absl::InvalidArgumentError(absl::StrCat(arg, " must be in [", lo, ", ", hi, "], got ", value));
-      }
-      return v;
-    };
-    absl::StatusOr<double> v = 0.0;
-    if (arg == "--router") {
-      a.router = value;
-    } else if (arg == "--csdb") {
-      a.csdb = value;
-    } else if (arg == "--out") {
-      a.out = value;
-    } else if (arg == "--dataset") {
-      a.dataset = value;
-    } else if (arg == "--statistics") {
-      a.statistics = value;
-    } else if (arg == "--token") {
-      a.token = value;
-    } else if (arg == "--log-level") {
-      a.log_level = value;
-    } else if (arg == "--strategy") {
-      a.strategy = value;
-      static const char* kNames[] = {"adaptive", "min-charge", "charge-80", "full-charge", "fastest", "economic"};
-      bool known = false;
-      for (const char* n : kNames) known = known || value == n;
-      if (!known) return absl::InvalidArgumentError(absl::StrCat("unknown --strategy '", value, "'"));
-    } else if (arg == "--scenario") {
-      a.scenario = value;
-    } else if (arg == "--vehicles") {
-      if ((v = num(0, 10'000'000)).ok()) a.vehicles = static_cast<uint32_t>(*v);
-    } else if (arg == "--penetration") {
-      absl::string_view p = value;
-      const bool percent = absl::ConsumeSuffix(&p, "%");
-      if ((v = Number(arg, std::string(p))).ok()) {
-        double x = *v;
-        if (percent || x > 1) x /= 100;
-        if (x < 0 || x > 1) return absl::InvalidArgumentError("--penetration must be 0..1 or 0..100 %");
-        a.penetration = x;
-      }
-    } else if (arg == "--seed") {
-      if ((v = num(0, 9e15)).ok()) a.seed = static_cast<uint64_t>(*v);
-    } else if (arg == "--concurrency") {
-      if ((v = num(1, 1024)).ok()) a.concurrency = static_cast<int>(*v);
-    } else if (arg == "--distance-km") {
-      if ((v = num(1, 1e5)).ok()) a.distance_km = *v;
-    } else if (arg == "--battery-min") {
-      if ((v = num(1, 1000)).ok()) a.battery_min = *v;
-    } else if (arg == "--battery-max") {
-      if ((v = num(1, 1000)).ok()) a.battery_max = *v;
-    } else if (arg == "--watch-threshold-s") {
-      if ((v = num(0, 1e6)).ok()) a.watch_threshold_s = *v;
-    } else if (arg == "--window-s") {
-      if ((v = num(1, 3600)).ok()) a.window_s = *v;
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat("unknown option '", arg, "'"));
-    }
-    if (!v.ok()) return v.status();
+// "0.5", "50" and "50%" all mean half of the vehicles.
+absl::Status SetPenetration(const std::string& value, double* out) {
+  absl::string_view p = value;
+  const bool percent = absl::ConsumeSuffix(&p, "%");
+  double x = 0;
+  if (!absl::SimpleAtod(p, &x) || !std::isfinite(x)) {
+    return absl::InvalidArgumentError(absl::StrCat("not a number: '", std::string(p), "'"));
   }
+  if (percent || x > 1) x /= 100;
+  if (x < 0 || x > 1) return absl::InvalidArgumentError("must be 0..1 or 0..100 %");
+  *out = x;
+  return absl::OkStatus();
+}
+
+void AddFlags(Flags& flags, Args& a) {
+  flags.String("--router", "ADDR", &a.router, "router-server (required)");
+  flags.String("--csdb", "ADDR", &a.csdb, "csdb-server (required)");
+  flags.String("--out", "DIR", &a.out, "output directory (required)");
+  flags.String("--dataset", "FILE", &a.dataset, "data set to draw trips from");
+  flags.String("--statistics", "FILE", &a.statistics, "statistics.csv of an earlier run");
+  flags.String("--token", "T", &a.token, "CSDB bearer token");
+  flags.String("--log-level", "LEVEL", &a.log_level, "debug, info, warn or error (default info)");
+  flags.String("--scenario", "NAME", &a.scenario, "CSDB scenario (default fleet-<seed>)");
+  flags.Value("--strategy", "S", "charging strategy (default adaptive)", [&a](const std::string& v) {
+    static const char* kNames[] = {"adaptive", "min-charge", "charge-80", "full-charge", "fastest", "economic"};
+    for (const char* n : kNames) {
+      if (v == n) {
+        a.strategy = v;
+        return absl::OkStatus();
+      }
+    }
+    return absl::InvalidArgumentError(absl::StrCat("unknown strategy '", v, "'"));
+  });
+  flags.Value("--penetration", "P", "share of vehicles using the CSDB",
+              [&a](const std::string& v) { return SetPenetration(v, &a.penetration); });
+  flags.Value("--vehicles", "N", "vehicles (default 5000)",
+              Within(0, 10'000'000, [&a](double x) { a.vehicles = static_cast<uint32_t>(x); }));
+  flags.Value("--seed", "S", "seed (default 1)",
+              Within(0, 9e15, [&a](double x) { a.seed = static_cast<uint64_t>(x); }));
+  flags.Value("--concurrency", "N", "calls in flight (default 16)",
+              Within(1, 1024, [&a](double x) { a.concurrency = static_cast<int>(x); }));
+  flags.Value("--distance-km", "KM", "trip length (default 500)",
+              Within(1, 1e5, [&a](double x) { a.distance_km = x; }));
+  flags.Value("--battery-min", "KWH", "smallest battery (default 20)",
+              Within(1, 1000, [&a](double x) { a.battery_min = x; }));
+  flags.Value("--battery-max", "KWH", "largest battery (default 40)",
+              Within(1, 1000, [&a](double x) { a.battery_max = x; }));
+  flags.Value("--watch-threshold-s", "S", "default 300", Within(0, 1e6, [&a](double x) { a.watch_threshold_s = x; }));
+  flags.Value("--window-s", "S", "default 60", Within(1, 3600, [&a](double x) { a.window_s = x; }));
+  flags.Switch("--no-progress", &a.progress, false, "no progress bar");
+}
+
+// What single flags cannot tell.
+absl::Status CheckArgs(Args& a) {
   if (a.router.empty() || a.csdb.empty() || a.out.empty()) {
     return absl::InvalidArgumentError("--router, --csdb and --out are required");
   }
   if (a.battery_min > a.battery_max) return absl::InvalidArgumentError("--battery-min exceeds --battery-max");
+  if (spdlog::level::from_str(a.log_level) == spdlog::level::off && a.log_level != "off") {
+    return absl::InvalidArgumentError(absl::StrCat("unknown --log-level '", a.log_level, "'"));
+  }
   if (a.scenario.empty()) a.scenario = absl::StrCat("fleet-", a.seed);
-  return a;
+  return absl::OkStatus();
 }
 
 double CpuSeconds() {
@@ -271,20 +265,11 @@ int Run(const Args& args) {
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("evr-fleet");
   spdlog::set_default_logger(logger);
-  absl::StatusOr<evr::fleet::Args> args = evr::fleet::Parse(argc, argv);
-  if (!args.ok()) {
-    if (args.status().code() == absl::StatusCode::kCancelled) {
-      std::fputs(evr::fleet::kUsage, stdout);
-      return 0;
-    }
-    std::fprintf(stderr, "evr-fleet: %s\n%s", std::string(args.status().message()).c_str(), evr::fleet::kUsage);
-    return 2;
-  }
-  const spdlog::level::level_enum level = spdlog::level::from_str(args->log_level);
-  if (level == spdlog::level::off && args->log_level != "off") {
-    std::fprintf(stderr, "evr-fleet: unknown --log-level '%s'\n", args->log_level.c_str());
-    return 2;
-  }
-  spdlog::set_level(level);
-  return evr::fleet::Run(*args);
+  evr::fleet::Args args;
+  evr::Flags flags("evr-fleet", evr::fleet::kUsage);
+  evr::fleet::AddFlags(flags, args);
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  if (absl::Status s = evr::fleet::CheckArgs(args); !s.ok()) return flags.UsageError(s.message());
+  spdlog::set_level(spdlog::level::from_str(args.log_level));
+  return evr::fleet::Run(args);
 }

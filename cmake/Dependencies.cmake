@@ -17,6 +17,8 @@ target_link_libraries(evr_osmium INTERFACE EXPAT::EXPAT ZLIB::ZLIB BZip2::BZip2 
 
 find_package(spdlog REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+# Header-only command-line parser; only router/tools/flags.cc includes it.
+find_package(CLI11 REQUIRED CONFIG)
 
 if(EVR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED CONFIG)

@@ -1,6 +1,12 @@
 # Thin gRPC services and their mains. Each translates proto <-> core types only.
 find_package(gRPC CONFIG REQUIRED)
 
+# What the two server mains share: their common flags, the port file and the SIGTERM drain.
+add_library(evr_server_main STATIC server_main.cc)
+target_include_directories(evr_server_main PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evr_server_main PUBLIC evr_flags PRIVATE spdlog::spdlog fmt::fmt absl::strings Threads::Threads)
+evr_set_warnings(evr_server_main)
+
 # --- CSDB ---------------------------------------------------------------------------------------
 if(TARGET evr_csdb)
   add_library(evr_csdb_service STATIC csdb_service.cc csdb_server.cc csdb_stations.cc)
@@ -9,12 +15,11 @@ if(TARGET evr_csdb)
   evr_set_warnings(evr_csdb_service)
 
   add_executable(csdb-server csdb_main.cc)
-  target_compile_definitions(csdb-server PRIVATE EVR_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(csdb-server PRIVATE evr_csdb_service spdlog::spdlog fmt::fmt)
+  target_link_libraries(csdb-server PRIVATE evr_csdb_service evr_server_main spdlog::spdlog fmt::fmt)
   evr_set_warnings(csdb-server)
 
   add_executable(csdb-call csdb_call_main.cc)
-  target_link_libraries(csdb-call PRIVATE evr_proto)
+  target_link_libraries(csdb-call PRIVATE evr_proto evr_flags)
   evr_set_warnings(csdb-call)
 endif()
 

@@ -10,9 +10,12 @@
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "proto/csdb.grpc.pb.h"
+#include "router/tools/flags.h"
 
 namespace evr {
 namespace {
@@ -57,35 +60,25 @@ int Fail(const grpc::Status& s) {
 int Run(int argc, char** argv) {
   std::string target = "127.0.0.1:50052", token, method_name, json = "{}";
   double timeout_s = 30;
-  int positional = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if ((arg == "--target" || arg == "--token" || arg == "--timeout-s") && i + 1 < argc) {
-      const std::string value = argv[++i];
-      if (arg == "--target") target = value;
-      if (arg == "--token") token = value;
-      if (arg == "--timeout-s") timeout_s = std::atof(value.c_str());
-    } else if (arg.rfind("--", 0) == 0) {
-      std::fputs(kUsage, stderr);
-      return 2;
-    } else if (positional == 0) {
-      method_name = arg;
-      ++positional;
-    } else if (positional == 1) {
-      json = arg;
-      ++positional;
-    } else {
-      std::fputs(kUsage, stderr);
-      return 2;
-    }
-  }
+  Flags flags("csdb-call", kUsage);
+  flags.String("--target", "HOST:PORT", &target, "the CSDB (default 127.0.0.1:50052)");
+  flags.String("--token", "T", &token, "bearer token for writes");
+  flags.Value("--timeout-s", "S", "deadline of the call (default 30)", NumberIn(&timeout_s, 0, 1e6));
+  auto keep = [](std::string* out) {
+    return [out](const std::string& v) {
+      *out = v;
+      return absl::OkStatus();
+    };
+  };
+  flags.Positional("METHOD", "a method of evr.csdb.v1.Csdb", keep(&method_name));
+  flags.Positional("JSON", "the request; \"-\" reads stdin (default {})", keep(&json));
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
   if (json == "-") json.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
   // Referencing a generated type links proto/csdb.pb.cc and so registers its descriptors.
   const pb::ServiceDescriptor* service = csdb::v1::PingRequest::descriptor()->file()->FindServiceByName("Csdb");
   const pb::MethodDescriptor* method = service ? service->FindMethodByName(method_name) : nullptr;
   if (method == nullptr || method->client_streaming()) {
-    std::fprintf(stderr, "unknown method '%s'\n%s", method_name.c_str(), kUsage);
-    return 2;
+    return flags.UsageError(absl::StrCat("unknown method '", method_name, "'"));
   }
   pb::MessageFactory* factory = pb::MessageFactory::generated_factory();
   std::unique_ptr<pb::Message> request(factory->GetPrototype(method->input_type())->New());

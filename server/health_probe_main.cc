@@ -8,11 +8,12 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
+#include "router/tools/flags.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
@@ -93,61 +94,32 @@ std::optional<uint64_t> DecodeStatus(const std::string& in) {
   return status;
 }
 
-// Returns kRun to go on, else the exit code: 0 after --help, 2 for a bad command line.
-constexpr int kRun = -1;
-int ParseArgs(int argc, char** argv, Options* o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
+void AddFlags(Flags& flags, Options* o) {
+  flags.Positional("ADDR", "host:port or any gRPC target", [o](const std::string& v) {
+    if (!o->target.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat("one address only, got '", o->target, "' and '", v, "'"));
     }
-    if (arg == "--quiet") {
-      o->quiet = true;
-      continue;
+    o->target = v;
+    return absl::OkStatus();
+  }, /*repeated=*/true);
+  flags.String("--service", "NAME", &o->service, "the service to ask about (default \"\", the whole server)");
+  flags.Value("--timeout-ms", "MS", "deadline (default 2000)", [o](const std::string& v) {
+    if (!IntIn(&o->timeout_ms, 1, 3'600'000)(v).ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("must be a whole number of milliseconds in [1, 3600000], not '", v, "'"));
     }
-    if (arg.rfind("--", 0) != 0) {
-      if (!o->target.empty()) {
-        spdlog::error("one address only, got '{}' and '{}'", o->target, arg);
-        return 2;
-      }
-      o->target = arg;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      spdlog::error("{} needs a value", arg);
-      return 2;
-    }
-    const std::string value = argv[++i];
-    if (arg == "--service") {
-      o->service = value;
-    } else if (arg == "--timeout-ms") {
-      char* end = nullptr;
-      const long ms = std::strtol(value.c_str(), &end, 10);
-      if (end == value.c_str() || *end != '\0' || ms <= 0 || ms > 3'600'000) {
-        spdlog::error("--timeout-ms must be a whole number of milliseconds in [1, 3600000], not '{}'", value);
-        return 2;
-      }
-      o->timeout_ms = static_cast<int>(ms);
-    } else {
-      spdlog::error("unknown flag {}", arg);
-      return 2;
-    }
-  }
-  if (o->target.empty()) {
-    spdlog::error("ADDR is required");
-    return 2;
-  }
-  return kRun;
+    return absl::OkStatus();
+  });
+  flags.Switch("--quiet", &o->quiet, true, "do not print the status, only exit with it");
 }
 
 int Run(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("evr-health"));
   Options options;
-  if (const int rc = ParseArgs(argc, argv, &options); rc != kRun) {
-    if (rc == 2) std::fputs(kUsage, stderr);
-    return rc;
-  }
+  Flags flags("evr-health", kUsage);
+  AddFlags(flags, &options);
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  if (options.target.empty()) return flags.UsageError("ADDR is required");
 
   auto channel = grpc::CreateChannel(options.target, grpc::InsecureChannelCredentials());
   grpc::GenericStub stub(channel);

@@ -10,6 +10,5 @@ target_link_libraries(evr_router_service PUBLIC evr_planner evr_storage evr_expo
 evr_set_warnings(evr_router_service)
 
 add_executable(router-server ${CMAKE_CURRENT_LIST_DIR}/router_main.cc)
-target_compile_definitions(router-server PRIVATE EVR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(router-server PRIVATE evr_router_service spdlog::spdlog fmt::fmt)
+target_link_libraries(router-server PRIVATE evr_router_service evr_server_main spdlog::spdlog fmt::fmt)
 evr_set_warnings(router-server)

@@ -18,3 +18,6 @@ foreach(area datasets csdb server_router client_fleet client_experiments export 
 endforeach()
 
 add_subdirectory(bench)
+
+# After bench/, so that evr-bench is a target by now.
+include(${CMAKE_CURRENT_SOURCE_DIR}/programs.cmake)

@@ -54,7 +54,7 @@ prepare_and_export triangle "$work/t.evr" -- --roads "$work/triangle.graphml" --
 
 check "both exports at once" 0 "^geojson export: " -- "$prepare" --export-dimacs "$work/both" "$work/t.evr" \
   --export-geojson "$work/both.geojson" "$work/t.evr" --no-progress
-check "export needs two values" 2 "needs an output and a data set" -- "$prepare" --export-dimacs "$work/x"
+check "export needs two values" 2 "export-dimacs needs 2 values" -- "$prepare" --export-dimacs "$work/x"
 check "export with --roads" 2 "cannot be combined" -- "$prepare" --export-geojson "$work/x.geojson" "$work/t.evr" \
   --roads "$work/triangle.graphml"
 check "export of a missing data set" 1 "nope.evr" -- "$prepare" --export-dimacs "$work/x" "$work/nope.evr"

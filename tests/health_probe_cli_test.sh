@@ -46,7 +46,7 @@ check "no address" 2 'ADDR is required' -- "$health"
 check "two addresses" 2 'one address only' -- "$health" a:1 b:2
 check "bad timeout" 2 'timeout-ms' -- "$health" a:1 --timeout-ms 0
 check "timeout not a number" 2 'timeout-ms' -- "$health" a:1 --timeout-ms 5s
-check "unknown flag" 2 'unknown flag --tls' -- "$health" a:1 --tls x
+check "unknown flag" 2 'unknown argument .--tls.' -- "$health" a:1 --tls x
 check "flag without value" 2 'needs a value' -- "$health" a:1 --service
 check "help" 0 'usage: evr-health' -- "$health" --help
 finish

@@ -1,11 +1,13 @@
 // evr-prepare: OSM / GraphML roads and charging-station lists in, one versioned data set out.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
@@ -15,6 +17,7 @@
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
 #include "router/tools/absl_fmt.h"
+#include "router/tools/flags.h"
 #include "router/tools/terminal_progress.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -47,82 +50,78 @@ struct Options {
   bool progress = true;
 };
 
-absl::StatusOr<Options> ParseArgs(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> absl::StatusOr<std::string> {
-      if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(arg, " needs a value"));
-      return std::string(argv[++i]);
-    };
-    auto number = [&](double* out) -> absl::Status {
-      absl::StatusOr<std::string> v = value();
-      if (!v.ok()) return v.status();
-      if (!absl::SimpleAtod(*v, out) || !std::isfinite(*out) || *out < 0) {
-        return absl::InvalidArgumentError(absl::StrCat(arg, ": '", *v, "' is not a number >= 0"));
-      }
-      return absl::OkStatus();
-    };
-    absl::Status status;
-    absl::StatusOr<std::string> v;
-    if (arg == "--roads" || arg == "--stations" || arg == "--profile" || arg == "--out" ||
-        arg == "--verify" || arg == "--log-level" || arg == "--station-type") {
-      v = value();
-      if (!v.ok()) return v.status();
-      if (arg == "--roads") o.prepare.roads.push_back(*v);
-      if (arg == "--stations") o.prepare.stations.push_back(*v);
-      if (arg == "--profile") o.prepare.profile = *v;
-      if (arg == "--out") o.prepare.out = *v;
-      if (arg == "--verify") o.verify = *v;
-      if (arg == "--log-level") o.log_level = *v;
-      if (arg == "--station-type") {
-        if (*v == "fast") o.prepare.filter.type = StationFilter::Type::kFast;
-        else if (*v == "normal") o.prepare.filter.type = StationFilter::Type::kNormal;
-        else if (*v == "all") o.prepare.filter.type = StationFilter::Type::kAll;
-        else return absl::InvalidArgumentError(absl::StrCat("--station-type: '", *v, "' is not fast, normal or all"));
-      }
-    } else if (arg == "--max-snap-km") {
-      status = number(&o.prepare.max_snap_km);
-    } else if (arg == "--min-kw") {
-      status = number(&o.prepare.filter.min_kw);
-    } else if (arg == "--export-dimacs" || arg == "--export-geojson") {
-      if (i + 2 >= argc) return absl::InvalidArgumentError(absl::StrCat(arg, " needs an output and a data set file"));
-      std::string& output = arg == "--export-dimacs" ? o.export_dimacs_prefix : o.export_geojson_path;
-      std::string& input = arg == "--export-dimacs" ? o.export_dimacs_input : o.export_geojson_input;
-      output = argv[++i];
-      input = argv[++i];
-    } else if (arg == "--no-progress") {
-      o.progress = false;
-    } else if (arg == "--tree-budget-kwh") {
-      double kwh = 0;
-      status = number(&kwh);
-      o.prepare.routing.tree_budget_mwh = static_cast<uint64_t>(kwh * 1e6);
-    } else if (arg == "--threads") {
-      double threads = 0;
-      status = number(&threads);
-      o.prepare.routing.threads = std::max(1, static_cast<int>(threads));
-    } else if (arg == "--pareto-core-degree") {
-      status = number(&o.prepare.routing.pareto_ch.max_core_average_degree);
-    } else if (arg == "--no-trees") {
-      o.prepare.routing.trees = false;
-    } else if (arg == "--no-table") {
-      o.prepare.routing.table = false;
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat("unknown argument '", arg, "'"));
+// A number >= 0 (finite), handed to `store`; the old parser's message.
+Flags::Setter NonNegative(std::function<void(double)> store) {
+  return [store = std::move(store)](const std::string& v) {
+    double x = 0;
+    if (!absl::SimpleAtod(v, &x) || !std::isfinite(x) || x < 0) {
+      return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not a number >= 0"));
     }
-    if (!status.ok()) return status;
-  }
+    store(x);
+    return absl::OkStatus();
+  };
+}
+
+Flags::Setter AppendTo(std::vector<std::string>* out) {
+  return [out](const std::string& v) {
+    out->push_back(v);
+    return absl::OkStatus();
+  };
+}
+
+void AddFlags(Flags& flags, Options& o) {
+  PrepareOptions& p = o.prepare;
+  flags.Repeated("--roads", "FILE", "road network (.osm.pbf, .osm, .osm.gz, .osm.bz2, .graphml); repeatable",
+                 AppendTo(&p.roads));
+  flags.Repeated("--stations", "FILE", "charging stations (register CSV, our CSV or OSM); repeatable",
+                 AppendTo(&p.stations));
+  flags.String("--profile", "NAME|FILE", &p.profile, "vehicle profile: paper (default), car, autobahn or a file");
+  flags.String("--out", "FILE", &p.out, "the data set to write");
+  flags.String("--verify", "FILE", &o.verify, "print what a data set holds");
+  flags.String("--log-level", "LEVEL", &o.log_level, "debug, info, warn or error (default info)");
+  flags.Value("--station-type", "fast|normal|all", "which stations to keep", [&p](const std::string& v) {
+    if (v == "fast") {
+      p.filter.type = StationFilter::Type::kFast;
+    } else if (v == "normal") {
+      p.filter.type = StationFilter::Type::kNormal;
+    } else if (v == "all") {
+      p.filter.type = StationFilter::Type::kAll;
+    } else {
+      return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not fast, normal or all"));
+    }
+    return absl::OkStatus();
+  });
+  flags.Value("--max-snap-km", "KM", "farthest a station may be from a road",
+              NonNegative([&p](double x) { p.max_snap_km = x; }));
+  flags.Value("--min-kw", "KW", "drop stations below this power", NonNegative([&p](double x) { p.filter.min_kw = x; }));
+  flags.Value("--tree-budget-kwh", "KWH", "energy budget of the station trees",
+              NonNegative([&p](double x) { p.routing.tree_budget_mwh = static_cast<uint64_t>(x * 1e6); }));
+  flags.Value("--threads", "N", "preprocessing threads",
+              NonNegative([&p](double x) { p.routing.threads = std::max(1, static_cast<int>(x)); }));
+  flags.Value("--pareto-core-degree", "D", "largest average degree of the Pareto CH core",
+              NonNegative([&p](double x) { p.routing.pareto_ch.max_core_average_degree = x; }));
+  flags.Switch("--no-trees", &p.routing.trees, false, "no station trees");
+  flags.Switch("--no-table", &p.routing.table, false, "no station table");
+  flags.Switch("--no-progress", &o.progress, false, "no progress bar");
+  flags.Pair("--export-dimacs", "PREFIX FILE.evr", &o.export_dimacs_prefix, &o.export_dimacs_input,
+             "write a data set's network as DIMACS files");
+  flags.Pair("--export-geojson", "FILE.geojson FILE.evr", &o.export_geojson_path, &o.export_geojson_input,
+             "write a data set's network as GeoJSON");
+}
+
+// What one flag cannot tell: which mode was asked for, and whether it has what it needs.
+absl::Status CheckModes(const Options& o) {
   const bool exporting = !o.export_dimacs_input.empty() || !o.export_geojson_input.empty();
   if (exporting && (!o.prepare.roads.empty() || !o.prepare.stations.empty() || !o.prepare.out.empty() || !o.verify.empty())) {
     return absl::InvalidArgumentError(
         "--export-dimacs and --export-geojson read a data set; they cannot be combined with --roads, --stations, "
         "--out or --verify");
   }
-  if (exporting) return o;
+  if (exporting) return absl::OkStatus();
   if (o.verify.empty() && (o.prepare.roads.empty() || o.prepare.out.empty())) {
     return absl::InvalidArgumentError("need --roads and --out (or --verify FILE)");
   }
-  return o;
+  return absl::OkStatus();
 }
 
 // Prints what a data set holds; used after writing (so a written file is always re-read and
@@ -202,7 +201,7 @@ int Prepare(const Options& o) {
   ProgressCallback progress;
   if (o.progress) progress = [&terminal](absl::string_view phase, double f) { terminal(phase, f); };
   PrepareOptions p = o.prepare;
-  p.version = EVR_VERSION;
+  p.version = std::string(ProgramVersion());
   const PrepareLog log = [](bool warning, const std::string& m) {
     if (warning) {
       spdlog::warn("{}", m);
@@ -222,15 +221,13 @@ int Prepare(const Options& o) {
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("evr-prepare"));
-  absl::StatusOr<evr::Options> options = evr::ParseArgs(argc, argv);
-  if (!options.ok()) {
-    std::fprintf(stderr, "evr-prepare: %s\n\n%s", std::string(options.status().message()).c_str(), evr::kUsage);
-    return 2;
-  }
-  spdlog::set_level(spdlog::level::from_str(options->log_level));
-  if (!options->verify.empty()) return evr::PrintSummary(options->verify);
-  if (!options->export_dimacs_input.empty() || !options->export_geojson_input.empty()) {
-    return evr::Export(*options);
-  }
-  return evr::Prepare(*options);
+  evr::Options options;
+  evr::Flags flags("evr-prepare", evr::kUsage);
+  evr::AddFlags(flags, options);
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  if (absl::Status s = evr::CheckModes(options); !s.ok()) return flags.UsageError(s.message());
+  spdlog::set_level(spdlog::level::from_str(options.log_level));
+  if (!options.verify.empty()) return evr::PrintSummary(options.verify);
+  if (!options.export_dimacs_input.empty() || !options.export_geojson_input.empty()) return evr::Export(options);
+  return evr::Prepare(options);
 }

@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -11,6 +14,7 @@
 #include "absl/strings/string_view.h"
 #include "router/synth/synth.h"
 #include "router/tools/absl_fmt.h"
+#include "router/tools/flags.h"
 #include "router/tools/terminal_progress.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -35,54 +39,44 @@ struct Args {
   bool progress = true;
 };
 
-absl::StatusOr<Args> ParseArgs(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--no-progress") {
-      a.progress = false;
-      continue;
-    }
-    if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(arg, " needs a value"));
-    const std::string v = argv[++i];
-    auto bad = [&]() { return absl::InvalidArgumentError(absl::StrCat(arg, ": '", v, "' is not valid")); };
-    auto number = [&](double* out) { return absl::SimpleAtod(v, out) && std::isfinite(*out); };
-    auto count = [&](int32_t* out) { return absl::SimpleAtoi(v, out) && *out >= 0; };
-    bool ok = true;
-    if (arg == "--out") {
-      a.out = v;
-    } else if (arg == "--log-level") {
-      a.log_level = v;
-    } else if (arg == "--seed") {
-      ok = absl::SimpleAtoi(v, &a.synth.seed);
-    } else if (arg == "--width-km") {
-      ok = number(&a.synth.width_km);
-    } else if (arg == "--height-km") {
-      ok = number(&a.synth.height_km);
-    } else if (arg == "--centre" || arg == "--center") {
-      const std::pair<std::string, std::string> parts = absl::StrSplit(v, ',');
-      ok = absl::SimpleAtod(parts.first, &a.synth.centre.lat) && absl::SimpleAtod(parts.second, &a.synth.centre.lon);
-    } else if (arg == "--nodes") {
-      ok = absl::SimpleAtoi(v, &a.synth.target_nodes) && a.synth.target_nodes >= 0;
-    } else if (arg == "--places") {
-      ok = count(&a.synth.places);
-    } else if (arg == "--motorway-cities") {
-      ok = count(&a.synth.motorway_cities);
-    } else if (arg == "--trunk-places") {
-      ok = count(&a.synth.trunk_places);
-    } else if (arg == "--primary-places") {
-      ok = count(&a.synth.primary_places);
-    } else if (arg == "--dual-trunk-share") {
-      ok = number(&a.synth.dual_trunk_share);
-    } else if (arg == "--stations") {
-      ok = count(&a.synth.stations);
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat("unknown argument '", arg, "'"));
-    }
-    if (!ok) return bad();
-  }
-  if (a.out.empty()) return absl::InvalidArgumentError("need --out FILE.osm.pbf");
-  return a;
+// Wraps a parse of the value; a value it rejects gets the old parser's message.
+Flags::Setter Valid(std::function<bool(const std::string&)> parse) {
+  return [parse = std::move(parse)](const std::string& v) {
+    if (!parse(v)) return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not valid"));
+    return absl::OkStatus();
+  };
+}
+
+Flags::Setter Number(double* out) {
+  return Valid([out](const std::string& v) { return absl::SimpleAtod(v, out) && std::isfinite(*out); });
+}
+
+template <typename Int>
+Flags::Setter Count(Int* out) {
+  return Valid([out](const std::string& v) { return absl::SimpleAtoi(v, out) && *out >= 0; });
+}
+
+void AddFlags(Flags& flags, Args& a) {
+  SynthOptions& s = a.synth;
+  flags.String("--out", "FILE.osm.pbf", &a.out, "the network to write (required)");
+  flags.String("--log-level", "LEVEL", &a.log_level, "debug, info, warn or error (default info)");
+  flags.Value("--seed", "N", "random seed (default 1)",
+              Valid([&s](const std::string& v) { return absl::SimpleAtoi(v, &s.seed); }));
+  flags.Value("--width-km", "KM", "country width (default 800)", Number(&s.width_km));
+  flags.Value("--height-km", "KM", "country height (default 600)", Number(&s.height_km));
+  flags.Value("--centre,--center", "LAT,LON", "country centre (default 51.0,10.4)",
+              Valid([&s](const std::string& v) {
+                const std::pair<std::string, std::string> parts = absl::StrSplit(v, ',');
+                return absl::SimpleAtod(parts.first, &s.centre.lat) && absl::SimpleAtod(parts.second, &s.centre.lon);
+              }));
+  flags.Value("--nodes", "N", "road nodes (default scales with the area)", Count(&s.target_nodes));
+  flags.Value("--places", "N", "places", Count(&s.places));
+  flags.Value("--motorway-cities", "N", "cities on the motorway network", Count(&s.motorway_cities));
+  flags.Value("--trunk-places", "N", "places on trunk roads", Count(&s.trunk_places));
+  flags.Value("--primary-places", "N", "places on primary roads", Count(&s.primary_places));
+  flags.Value("--dual-trunk-share", "F", "share of dual-carriageway trunk roads", Number(&s.dual_trunk_share));
+  flags.Value("--stations", "N", "charging stations", Count(&s.stations));
+  flags.Switch("--no-progress", &a.progress, false, "no progress bar");
 }
 
 }  // namespace
@@ -90,23 +84,23 @@ absl::StatusOr<Args> ParseArgs(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("evr-synth"));
-  absl::StatusOr<evr::Args> args = evr::ParseArgs(argc, argv);
-  if (!args.ok()) {
-    std::fprintf(stderr, "evr-synth: %s\n\n%s", std::string(args.status().message()).c_str(), evr::kUsage);
-    return 2;
-  }
-  spdlog::set_level(spdlog::level::from_str(args->log_level));
+  evr::Args args;
+  evr::Flags flags("evr-synth", evr::kUsage);
+  evr::AddFlags(flags, args);
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  if (args.out.empty()) return flags.UsageError("need --out FILE.osm.pbf");
+  spdlog::set_level(spdlog::level::from_str(args.log_level));
   evr::TerminalProgress terminal;
   evr::ProgressCallback progress;
-  if (args->progress) progress = [&terminal](absl::string_view phase, double f) { terminal(phase, f); };
-  spdlog::info("generating {} x {} km, seed {}", args->synth.width_km, args->synth.height_km, args->synth.seed);
+  if (args.progress) progress = [&terminal](absl::string_view phase, double f) { terminal(phase, f); };
+  spdlog::info("generating {} x {} km, seed {}", args.synth.width_km, args.synth.height_km, args.synth.seed);
   const auto start = std::chrono::steady_clock::now();
-  absl::StatusOr<evr::SynthSummary> summary = evr::GenerateSyntheticNetwork(args->synth, args->out, progress);
+  absl::StatusOr<evr::SynthSummary> summary = evr::GenerateSyntheticNetwork(args.synth, args.out, progress);
   if (!summary.ok()) {
     spdlog::error("{}", summary.status().message());
     return 1;
   }
-  spdlog::info("wrote {} in {:.1f} s", args->out,
+  spdlog::info("wrote {} in {:.1f} s", args.out,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   std::printf("%s", evr::FormatSynthSummary(*summary).c_str());
   return 0;

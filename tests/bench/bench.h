@@ -21,8 +21,8 @@ struct Registrar {
 // Prints "name: value unit", the one machine-readable format every benchmark uses.
 void Figure(const std::string& name, double value, const std::string& unit);
 
-// Value of "--key VALUE" in args, or `fallback`.
-std::string Flag(const std::vector<std::string>& args, const std::string& key, const std::string& fallback);
+// "usage: evr-bench NAME ..." from the family's EVR_BENCH usage, for its Flags.
+std::string BenchUsage(const std::string& name);
 
 // Percentile (0..100) of samples, by sorting a copy.
 double Percentile(std::vector<double> samples, double percentile);

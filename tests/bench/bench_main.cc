@@ -3,8 +3,11 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {
@@ -29,11 +32,8 @@ void Figure(const std::string& name, double value, const std::string& unit) {
   std::fflush(stdout);
 }
 
-std::string Flag(const std::vector<std::string>& args, const std::string& key, const std::string& fallback) {
-  for (size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == key) return args[i + 1];
-  }
-  return fallback;
+std::string BenchUsage(const std::string& name) {
+  return "usage: evr-bench " + name + " " + Registry().at(name).usage + "\n";
 }
 
 double Percentile(std::vector<double> samples, double percentile) {
@@ -62,11 +62,16 @@ double PeakRssBytes() {
 
 int main(int argc, char** argv) {
   auto& registry = evr::bench::Registry();
-  if (argc < 2 || registry.count(argv[1]) == 0) {
-    std::fprintf(stderr, "usage: evr-bench NAME [flags]\n");
-    for (const auto& [name, entry] : registry) std::fprintf(stderr, "  evr-bench %s %s\n", name.c_str(), entry.usage);
-    return 2;
+  // A family's name first: it parses the rest with flags of its own.
+  if (argc >= 2 && registry.count(argv[1]) != 0) {
+    return registry[argv[1]].fn(std::vector<std::string>(argv + 2, argv + argc));
   }
-  const std::vector<std::string> args(argv + 2, argv + argc);
-  return registry[argv[1]].fn(args);
+  std::string usage = "usage: evr-bench NAME [flags]\n";
+  for (const auto& [name, entry] : registry) usage += "  evr-bench " + name + " " + entry.usage + "\n";
+  evr::Flags flags("evr-bench", usage);
+  flags.Positional("NAME", "the benchmark family", [](const std::string& v) {
+    return absl::InvalidArgumentError("unknown benchmark '" + v + "'");
+  });
+  if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  return flags.UsageError("a benchmark NAME is required");
 }

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "router/model/charging_model.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {
@@ -51,12 +53,11 @@ double EvalsPerSecond(const std::vector<Query>& queries, Fn fn, double* sink) {
 }
 
 int BenchCharging(const std::vector<std::string>& args) {
-  const long fast_count = std::stol(Flag(args, "--queries", "1000000"));
-  const long reference_count = std::stol(Flag(args, "--reference-queries", "2000"));
-  if (fast_count <= 0 || reference_count <= 0) {
-    std::fprintf(stderr, "evr-bench charging: --queries and --reference-queries must be > 0\n");
-    return 2;
-  }
+  int64_t fast_count = 1'000'000, reference_count = 2000;
+  Flags flags("evr-bench charging", BenchUsage("charging"));
+  flags.Value("--queries", "N", "fast-path queries", IntegerIn(&fast_count, 1, int64_t{1} << 40));
+  flags.Value("--reference-queries", "N", "reference queries", IntegerIn(&reference_count, 1, int64_t{1} << 40));
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
   double sink = 0;
   for (ChargingProtocol protocol : {ChargingProtocol::kCpCv, ChargingProtocol::kCcCv}) {
     std::vector<ChargingModel> models;

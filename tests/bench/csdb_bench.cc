@@ -1,6 +1,7 @@
 // evr-bench csdb: waiting-time estimates in process and over gRPC on loopback, announce
 // throughput in memory and durable (SQLite, group commit).
 #include <grpcpp/grpcpp.h>
+#include <optional>
 
 #include <atomic>
 #include <condition_variable>
@@ -14,6 +15,7 @@
 #include "csdb/sqlite_store.h"
 #include "proto/csdb.grpc.pb.h"
 #include "server/csdb_server.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {
@@ -260,10 +262,16 @@ void DurableInProcess(const std::string& path, int threads, double seconds) {
 }
 
 int BenchCsdb(const std::vector<std::string>& args) {
-  const uint32_t stations = static_cast<uint32_t>(std::stoul(Flag(args, "--stations", "1000")));
-  const int stops = std::stoi(Flag(args, "--stops", "10000"));
-  const double seconds = std::stod(Flag(args, "--seconds", "2"));
-  const std::string store = Flag(args, "--store", (std::filesystem::temp_directory_path() / "evr-bench-csdb.db").string());
+  uint32_t stations = 1000;
+  int stops = 10000;
+  double seconds = 2;
+  std::string store = (std::filesystem::temp_directory_path() / "evr-bench-csdb.db").string();
+  Flags flags("evr-bench csdb", BenchUsage("csdb"));
+  flags.Value("--stations", "N", "stations (default 1000)", IntIn(&stations, 1, 10'000'000));
+  flags.Value("--stops", "N", "announced stops (default 10000)", IntIn(&stops, 1, 100'000'000));
+  flags.Value("--seconds", "S", "length of each run (default 2)", NumberIn(&seconds, 0, 3600));
+  flags.String("--store", "FILE", &store, "SQLite file of the durable runs");
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
   Figure("cores", std::thread::hardware_concurrency(), "");
   InProcess(stations, stops, seconds);
   InProcess(1, stops, seconds, " (all stops at one station)");

@@ -1,19 +1,21 @@
 // evr-bench dataset: what it costs to open a prepared data set (map + verify every checksum).
 #include <cstdio>
+#include <optional>
 
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {
 namespace {
 
 int BenchDataset(const std::vector<std::string>& args) {
-  const std::string path = Flag(args, "--dataset", "");
-  if (path.empty()) {
-    std::fprintf(stderr, "evr-bench dataset: need --dataset FILE\n");
-    return 2;
-  }
+  std::string path;
+  Flags flags("evr-bench dataset", BenchUsage("dataset"));
+  flags.String("--dataset", "FILE", &path, "the data set to open (required)");
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
+  if (path.empty()) return flags.UsageError("need --dataset FILE");
   constexpr int kRuns = 5;
   std::vector<double> open_ms;
   uint64_t bytes = 0, arcs = 0, nodes = 0;

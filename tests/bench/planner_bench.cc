@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "router/storage/dataset.h"
 #include "router/planner/planner.h"
 #include "router/search/routing_data.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
 
@@ -32,13 +34,19 @@ class SyntheticOracle final : public WaitingOracle {
 };
 
 int BenchPlanner(const std::vector<std::string>& args) {
-  const std::string path = Flag(args, "--dataset", "");
-  const int trips = std::stoi(Flag(args, "--trips", "200"));
-  const double min_km = std::stod(Flag(args, "--min-km", "450")), max_km = std::stod(Flag(args, "--max-km", "550"));
+  std::string path, strategy_list, dump_path;
+  int trips = 200;
+  double min_km = 450, max_km = 550;
+  Flags flags("evr-bench planner", BenchUsage("planner"));
+  flags.String("--dataset", "FILE", &path, "the data set (required)");
+  flags.Value("--trips", "N", "trips (default 200)", IntIn(&trips, 0, 10'000'000));
+  flags.Value("--min-km", "KM", "shortest trip (default 450)", NumberIn(&min_km, 0, 1e5));
+  flags.Value("--max-km", "KM", "longest trip (default 550)", NumberIn(&max_km, 0, 1e5));
   // --strategies a,b: only these (default all six). --dump FILE: one line per plan (stations, times),
   // so that a change meant to keep plans identical can be checked with diff.
-  const std::string strategy_list = Flag(args, "--strategies", "");
-  const std::string dump_path = Flag(args, "--dump", "");
+  flags.String("--strategies", "S,..", &strategy_list, "only these strategies (default all six)");
+  flags.String("--dump", "FILE", &dump_path, "one line per plan, for diff");
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
   std::vector<Strategy> strategies;
   for (Strategy s : {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80, Strategy::kFullCharge,
                      Strategy::kFastest, Strategy::kEconomic}) {

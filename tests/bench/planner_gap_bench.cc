@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <random>
 
 #include "router/base/geo.h"
 #include "router/planner/planner.h"
 #include "router/network/speed_levels.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
 #include "tests/map_fixtures.h"
@@ -79,8 +81,17 @@ void Report(const std::string& where, const Gaps& gaps) {
 }
 
 int BenchPlannerGap(const std::vector<std::string>& args) {
-  const int instances = std::stoi(Flag(args, "--instances", "200"));
-  const int stations = std::stoi(Flag(args, "--stations", "8"));
+  int instances = 200, stations = 8, trips = 50;
+  double min_km = 250, max_km = 350;
+  std::string path;
+  Flags flags("evr-bench planner-gap", BenchUsage("planner-gap"));
+  flags.Value("--instances", "N", "random instances (default 200)", IntIn(&instances, 0, 10'000'000));
+  flags.Value("--stations", "N", "stations per random network (default 8)", IntIn(&stations, 1, 10'000));
+  flags.String("--dataset", "FILE", &path, "also trips of this data set");
+  flags.Value("--trips", "N", "data set trips (default 50)", IntIn(&trips, 0, 10'000'000));
+  flags.Value("--min-km", "KM", "shortest trip (default 250)", NumberIn(&min_km, 0, 1e5));
+  flags.Value("--max-km", "KM", "longest trip (default 350)", NumberIn(&max_km, 0, 1e5));
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
   {
     Gaps gaps;
     std::mt19937 rng(1);
@@ -110,14 +121,11 @@ int BenchPlannerGap(const std::vector<std::string>& args) {
     }
     Report("random", gaps);
   }
-  const std::string path = Flag(args, "--dataset", "");
   if (path.empty()) return 0;
   const std::unique_ptr<LoadedRouting> loaded = OpenRouting(path, "planner-gap");
   if (!loaded) return 1;
   const RoutingData& data = loaded->data;
   const RoadNetworkView& n = data.network;
-  const int trips = std::stoi(Flag(args, "--trips", "50"));
-  const double min_km = std::stod(Flag(args, "--min-km", "250")), max_km = std::stod(Flag(args, "--max-km", "350"));
   Planner planner(data);
   ParetoRouter router(data);
   std::mt19937 rng(3);

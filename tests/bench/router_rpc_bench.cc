@@ -3,6 +3,7 @@
 // process (the RPC overhead). Client and server share this process, so "CPU per call" over
 // gRPC includes the client's share too: the overhead figure is an upper bound.
 #include <grpcpp/grpcpp.h>
+#include <optional>
 #include <sys/resource.h>
 
 #include <atomic>
@@ -14,6 +15,7 @@
 #include "router/planner/planner.h"
 #include "router/planner/station_distances.h"
 #include "server/router_server.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {
@@ -96,12 +98,13 @@ Result RunRpc(int calls, int in_flight, Fn&& one_call) {
 }
 
 int RouterBench(const std::vector<std::string>& args) {
-  const std::string path = Flag(args, "--dataset", "");
-  const int calls = std::stoi(Flag(args, "--calls", "200"));
-  if (path.empty() || calls <= 0) {
-    std::fprintf(stderr, "evr-bench router: need --dataset FILE [--calls N > 0]\n");
-    return 2;
-  }
+  std::string path;
+  int calls = 200;
+  Flags flags("evr-bench router", BenchUsage("router"));
+  flags.String("--dataset", "FILE", &path, "the data set (required)");
+  flags.Value("--calls", "N", "calls per level (default 200)", IntIn(&calls, 1, 10'000'000));
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
+  if (path.empty()) return flags.UsageError("need --dataset FILE [--calls N > 0]");
   server::RouterServerOptions options;
   options.listen = "127.0.0.1:0";
   options.dataset = path;

@@ -1,5 +1,6 @@
 // evr-bench routing: preprocessing and query figures of the routing core on a prepared data set.
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "router/search/contraction_hierarchy.h"
@@ -11,6 +12,7 @@
 #include "router/network/speed_levels.h"
 #include "router/precompute/pareto_ch_build.h"
 #include "router/precompute/precompute_routing.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
 
@@ -51,10 +53,15 @@ void PreprocessingFigures(const RoutingData& data, int threads) {
 }
 
 int BenchRouting(const std::vector<std::string>& args) {
-  const std::string path = Flag(args, "--dataset", "");
-  const int pairs = std::stoi(Flag(args, "--pairs", "1000"));
-  const int pareto_pairs = std::stoi(Flag(args, "--pareto-pairs", "200"));
-  const int threads = std::stoi(Flag(args, "--threads", "2"));
+  std::string path, preprocess = "yes";
+  int pairs = 1000, pareto_pairs = 200, threads = 2;
+  Flags flags("evr-bench routing", BenchUsage("routing"));
+  flags.String("--dataset", "FILE", &path, "the data set (required)");
+  flags.Value("--pairs", "N", "one-to-one queries (default 1000)", IntIn(&pairs, 0, 100'000'000));
+  flags.Value("--pareto-pairs", "N", "Pareto queries (default 200)", IntIn(&pareto_pairs, 0, 100'000'000));
+  flags.Value("--threads", "N", "preprocessing threads (default 2)", IntIn(&threads, 1, 1024));
+  flags.Value("--preprocess", "yes|no", "time the preprocessing too (default yes)", OneOf(&preprocess, {"yes", "no"}));
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
   const std::unique_ptr<LoadedRouting> loaded = OpenRouting(path, "routing");
   if (!loaded) return path.empty() ? 2 : 1;
   const RoutingData* data = &loaded->data;
@@ -63,7 +70,7 @@ int BenchRouting(const std::vector<std::string>& args) {
   Figure("arcs", n.arc_count(), "");
   Figure("stations", n.station_count(), "");
   Figure("speed levels", static_cast<double>(data->level_caps.size()), "");
-  if (Flag(args, "--preprocess", "yes") == "yes") PreprocessingFigures(*data, threads);
+  if (preprocess == "yes") PreprocessingFigures(*data, threads);
 
   std::mt19937 rng(1);
   std::uniform_int_distribution<uint32_t> node(0, n.node_count() - 1);

@@ -1,0 +1,36 @@
+#ifndef EVROUTE_SERVER_SERVER_MAIN_H_
+#define EVROUTE_SERVER_SERVER_MAIN_H_
+
+// What the two server mains (router-server, csdb-server) share: the listen / port-file / drain /
+// log-level flags, and serving until SIGTERM or SIGINT.
+#include <signal.h>
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+#include "router/tools/flags.h"
+
+namespace evr::server {
+
+struct ServerMainOptions {
+  double drain_s = 5;
+  std::string port_file;
+  std::string log_level = "info";
+};
+
+// Adds --listen (into *listen, whose value is the default), --drain-s, --port-file and --log-level.
+void AddServerFlags(Flags& flags, std::string* listen, ServerMainOptions* options);
+
+// Blocks SIGINT and SIGTERM in the calling thread and every thread it starts afterwards, so that
+// only ServeUntilSignal sees them (OSRM's way). Call it before any thread starts.
+sigset_t BlockTerminationSignals();
+
+// Once a server listens on `port`: writes --port-file, waits for one of `signals`, then calls
+// `shutdown` with the --drain-s deadline (health NOT_SERVING, in-flight calls drain).
+void ServeUntilSignal(const ServerMainOptions& options, const sigset_t& signals, int port,
+                      const std::function<void(std::chrono::milliseconds)>& shutdown);
+
+}  // namespace evr::server
+
+#endif  // EVROUTE_SERVER_SERVER_MAIN_H_

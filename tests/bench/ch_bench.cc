@@ -2,6 +2,7 @@
 // metric) and queried between random nodes: build time, shortcuts, query median / p99 and
 // settled nodes, checked against Dijkstra on some pairs. For side-by-side runs with other CH
 // libraries on the same graph (evr-prepare --export-dimacs).
+#include <optional>
 #include <random>
 
 #include "router/network/metric.h"
@@ -10,16 +11,22 @@
 #include "router/search/reference_search.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
+#include "router/tools/flags.h"
 
 namespace evr::bench {
 namespace {
 
 int BenchCh(const std::vector<std::string>& args) {
-  std::unique_ptr<LoadedRouting> loaded = OpenRouting(Flag(args, "--dataset", ""), "ch");
-  if (!loaded) return 2;
+  std::string path;
+  int queries = 10000, checks = 20;
+  Flags flags("evr-bench ch", BenchUsage("ch"));
+  flags.String("--dataset", "FILE", &path, "the data set (required)");
+  flags.Value("--queries", "N", "random queries (default 10000)", IntIn(&queries, 1, 100'000'000));
+  flags.Value("--check", "N", "queries compared with Dijkstra (default 20)", IntIn(&checks, 0, 1'000'000));
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
+  std::unique_ptr<LoadedRouting> loaded = OpenRouting(path, "ch");
+  if (!loaded) return path.empty() ? 2 : 1;
   const RoadNetworkView& n = loaded->data.network;
-  const int queries = std::stoi(Flag(args, "--queries", "10000"));
-  const int checks = std::stoi(Flag(args, "--check", "20"));
   const std::vector<uint32_t> weights = ArcWeights(n, Metric::kTime);
   const std::vector<uint32_t> tails = n.ComputeTails();
   ChBuildStats stats;

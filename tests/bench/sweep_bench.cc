@@ -2,6 +2,7 @@
 // within an energy budget: what precomputing every station's Pareto sets would cost, checked
 // against the reference search on some station pairs.
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "router/network/speed_levels.h"
@@ -9,18 +10,27 @@
 #include "router/search/reference_search.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
+#include "router/tools/flags.h"
 
 namespace evr::bench {
 namespace {
 
 int BenchSweep(const std::vector<std::string>& args) {
-  std::unique_ptr<LoadedRouting> loaded = OpenRouting(Flag(args, "--dataset", ""), "sweep");
-  if (!loaded) return 2;
+  std::string path;
+  int sources = 20, checks = 5;
+  uint32_t level = 0;
+  double budget_kwh = 40;
+  Flags flags("evr-bench sweep", BenchUsage("sweep"));
+  flags.String("--dataset", "FILE", &path, "the data set (required)");
+  flags.Value("--sources", "N", "sweeps from random stations (default 20)", IntIn(&sources, 1, 1'000'000));
+  flags.Value("--budget-kwh", "KWH", "energy budget (default 40)", NumberIn(&budget_kwh, 0, 4000));
+  flags.Value("--level", "L", "speed level (default 0)", IntIn(&level, 0, 3));
+  flags.Value("--check", "N", "sets compared with the reference search (default 5)", IntIn(&checks, 0, 1'000'000));
+  if (std::optional<int> rc = flags.Parse(args)) return *rc;
+  std::unique_ptr<LoadedRouting> loaded = OpenRouting(path, "sweep");
+  if (!loaded) return path.empty() ? 2 : 1;
   const RoadNetworkView& n = loaded->data.network;
-  const int sources = std::stoi(Flag(args, "--sources", "20"));
-  const int checks = std::stoi(Flag(args, "--check", "5"));
-  const uint64_t budget = static_cast<uint64_t>(std::stod(Flag(args, "--budget-kwh", "40")) * 1e6);
-  const uint32_t level = static_cast<uint32_t>(std::stoul(Flag(args, "--level", "0")));
+  const uint64_t budget = static_cast<uint64_t>(budget_kwh * 1e6);
   if (n.station_count() < 2 || level >= loaded->data.level_caps.size()) {
     std::fprintf(stderr, "evr-bench sweep: needs stations and an existing --level\n");
     return 2;
@@ -53,8 +63,8 @@ int BenchSweep(const std::vector<std::string>& args) {
       const uint32_t b = hit[std::uniform_int_distribution<size_t>(0, hit.size() - 1)(rng)];
       Stopwatch r;
       std::vector<Cost> want;
-      for (const ParetoPath& path : ReferenceParetoSearch(net.view(), n.station_node[a], n.station_node[b], budget)) {
-        want.push_back(path.cost);
+      for (const ParetoPath& ref : ReferenceParetoSearch(net.view(), n.station_node[a], n.station_node[b], budget)) {
+        want.push_back(ref.cost);
       }
       check_ms += r.Seconds() * 1000;
       unlike += want == sweep.CostsAt(n.station_node[b]) ? 0 : 1;

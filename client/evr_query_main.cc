@@ -1,8 +1,5 @@
 // evr-query: one router call from the shell (plan, pareto, info), printed as a table, as the
 // response's protobuf JSON (--json), and optionally written as GeoJSON (--geojson FILE).
-#include <google/protobuf/util/json_util.h>
-#include <grpcpp/grpcpp.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +10,9 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/grpcpp.h>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/match.h"
@@ -66,14 +66,20 @@ void AddFlags(Flags& flags, Args& a) {
     return absl::OkStatus();
   });
   // Checked when the request is built, as before: the command decides which of them count.
-  static const char* const kValued[][3] = {
-      {"--from", "WAYPOINT", "origin"}, {"--to", "WAYPOINT", "destination"},
-      {"--depart", "EPOCH|now", "departure time"}, {"--battery", "KWH", "battery capacity"},
-      {"--preset", "NAME", "vehicle preset"}, {"--soc", "X", "initial state of charge"},
-      {"--reserve", "X", "reserve state of charge"}, {"--strategy", "NAME", "charging strategy"},
-      {"--min-kw", "KW", "slowest station to use"}, {"--csdb", "ADDR", "the CSDB for waits"},
-      {"--scenario", "S", "CSDB scenario"}, {"--geojson", "FILE", "write the routes as GeoJSON"},
-      {"--budget", "KWH", "energy budget (pareto)"}, {"--epsilon", "E", "Pareto epsilon"}};
+  static const char* const kValued[][3] = {{"--from", "WAYPOINT", "origin"},
+                                           {"--to", "WAYPOINT", "destination"},
+                                           {"--depart", "EPOCH|now", "departure time"},
+                                           {"--battery", "KWH", "battery capacity"},
+                                           {"--preset", "NAME", "vehicle preset"},
+                                           {"--soc", "X", "initial state of charge"},
+                                           {"--reserve", "X", "reserve state of charge"},
+                                           {"--strategy", "NAME", "charging strategy"},
+                                           {"--min-kw", "KW", "slowest station to use"},
+                                           {"--csdb", "ADDR", "the CSDB for waits"},
+                                           {"--scenario", "S", "CSDB scenario"},
+                                           {"--geojson", "FILE", "write the routes as GeoJSON"},
+                                           {"--budget", "KWH", "energy budget (pareto)"},
+                                           {"--epsilon", "E", "Pareto epsilon"}};
   for (const auto& [name, value_name, help] : kValued) {
     flags.Value(name, value_name, help, [&a, name = std::string(name)](const std::string& v) {
       a.values[name] = v;
@@ -183,12 +189,11 @@ bool WriteGeoJson(const std::string& path, const std::vector<const pb::Route*>& 
   }
   for (const pb::Stop* s : stops) {
     out << (first ? "" : ",") << "\n"
-        << absl::StrFormat(
-               R"({"type":"Feature","geometry":{"type":"Point","coordinates":[%.7f,%.7f]},)"
-               R"("properties":{"station":"%s","max_power_kw":%.1f,"expected_wait_s":%.1f,"charge_s":%.1f,)"
-               R"("soc_in":%.4f,"soc_out":%.4f}})",
-               s->location().lng(), s->location().lat(), s->station(), s->max_power_kw(), s->expected_wait_s(),
-               s->charge_s(), s->soc_in(), s->soc_out());
+        << absl::StrFormat(R"({"type":"Feature","geometry":{"type":"Point","coordinates":[%.7f,%.7f]},)"
+                           R"("properties":{"station":"%s","max_power_kw":%.1f,"expected_wait_s":%.1f,"charge_s":%.1f,)"
+                           R"("soc_in":%.4f,"soc_out":%.4f}})",
+                           s->location().lng(), s->location().lat(), s->station(), s->max_power_kw(),
+                           s->expected_wait_s(), s->charge_s(), s->soc_in(), s->soc_out());
     first = false;
   }
   out << "\n]}\n";
@@ -196,11 +201,11 @@ bool WriteGeoJson(const std::string& path, const std::vector<const pb::Route*>& 
 }
 
 int Failed(const grpc::Status& s) {
-  static const char* const kNames[] = {"OK",          "CANCELLED",        "UNKNOWN",           "INVALID_ARGUMENT",
-                                       "DEADLINE_EXCEEDED", "NOT_FOUND",   "ALREADY_EXISTS",    "PERMISSION_DENIED",
-                                       "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION", "ABORTED", "OUT_OF_RANGE",
-                                       "UNIMPLEMENTED", "INTERNAL",        "UNAVAILABLE",       "DATA_LOSS",
-                                       "UNAUTHENTICATED"};
+  static const char* const kNames[] = {
+      "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
+      "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+      "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
+      "DATA_LOSS", "UNAUTHENTICATED"};
   const int code = static_cast<int>(s.error_code());
   std::fprintf(stderr, "evr-query: %s: %s\n", code >= 0 && code <= 16 ? kNames[code] : "UNKNOWN",
                s.error_message().c_str());
@@ -302,12 +307,13 @@ void PrintPareto(const pb::ComputeParetoRoutesResponse& r) {
 
 void PrintInfo(const pb::DatasetInfo& d) {
   std::printf("path: %s\nformat version: %u\nfingerprint: %s\nnodes: %llu\narcs: %llu\nstations: %u\n",
-              d.path().c_str(), d.format_version(), d.fingerprint().c_str(),
-              static_cast<unsigned long long>(d.nodes()), static_cast<unsigned long long>(d.arcs()), d.stations());
+              d.path().c_str(), d.format_version(), d.fingerprint().c_str(), static_cast<unsigned long long>(d.nodes()),
+              static_cast<unsigned long long>(d.arcs()), d.stations());
   std::printf("road km: %.1f\nbounding box: %.5f,%.5f .. %.5f,%.5f\n", d.total_length_km(), d.bbox_min().lat(),
               d.bbox_min().lng(), d.bbox_max().lat(), d.bbox_max().lng());
   std::string caps;
-  for (double c : d.speed_level_caps_kmh()) absl::StrAppend(&caps, caps.empty() ? "" : ", ", c == 0 ? "free" : absl::StrCat(c));
+  for (double c : d.speed_level_caps_kmh())
+    absl::StrAppend(&caps, caps.empty() ? "" : ", ", c == 0 ? "free" : absl::StrCat(c));
   std::string presets;
   for (const std::string& p : d.vehicle_presets()) absl::StrAppend(&presets, presets.empty() ? "" : ", ", p);
   std::printf("speed levels: %s\nstation trees: %s\nstation table: %s\nvehicle presets: %s\n", caps.c_str(),
@@ -334,7 +340,10 @@ int Run(int argc, char** argv) {
     req.set_include_stations(args.stations);
     pb::DatasetInfo resp;
     if (grpc::Status s = stub->GetDatasetInfo(&ctx, req, &resp); !s.ok()) return Failed(s);
-    if (args.json) std::printf("%s\n", Json(resp).c_str()); else PrintInfo(resp);
+    if (args.json)
+      std::printf("%s\n", Json(resp).c_str());
+    else
+      PrintInfo(resp);
     return 0;
   }
   if (args.command == "pareto") {
@@ -355,7 +364,10 @@ int Run(int argc, char** argv) {
     if (!geojson.empty()) req.mutable_geometry()->set_geojson(true);
     pb::ComputeParetoRoutesResponse resp;
     if (grpc::Status s = stub->ComputeParetoRoutes(&ctx, req, &resp); !s.ok()) return Failed(s);
-    if (args.json) std::printf("%s\n", Json(resp).c_str()); else PrintPareto(resp);
+    if (args.json)
+      std::printf("%s\n", Json(resp).c_str());
+    else
+      PrintPareto(resp);
     if (!geojson.empty()) {
       std::vector<const pb::Route*> routes;
       for (const pb::Route& r : resp.routes()) routes.push_back(&r);
@@ -370,7 +382,10 @@ int Run(int argc, char** argv) {
   if (!req.ok()) return flags.UsageError(req.status().message());
   pb::PlanChargingRouteResponse resp;
   if (grpc::Status s = stub->PlanChargingRoute(&ctx, *req, &resp); !s.ok()) return Failed(s);
-  if (args.json) std::printf("%s\n", Json(resp).c_str()); else PrintPlan(resp);
+  if (args.json)
+    std::printf("%s\n", Json(resp).c_str());
+  else
+    PrintPlan(resp);
   if (!geojson.empty()) {
     std::vector<const pb::Route*> routes;
     std::vector<const pb::Stop*> stops;

@@ -62,8 +62,7 @@ template <typename Int>
 absl::Status ParseCount(std::string_view value, Int min, Int& out) {
   Int v = 0;
   if (!absl::SimpleAtoi(absl::string_view(value.data(), value.size()), &v) || v < min) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("'", std::string(value), "' is not a whole number >= ", min));
+    return absl::InvalidArgumentError(absl::StrCat("'", std::string(value), "' is not a whole number >= ", min));
   }
   out = v;
   return absl::OkStatus();
@@ -96,10 +95,9 @@ absl::Status SetConfigValue(ExperimentConfig& c, std::string_view key_in, std::s
     c.gnuplot = value;
   } else if (key == "scenario_prefix") {
     // The CSDB's scenario names: 1..63 of a-z, 0-9, '-', '_'; the run name takes up to ~35.
-    const bool valid = !value.empty() && value.size() <= 24 &&
-                       std::all_of(value.begin(), value.end(), [](char ch) {
-                         return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '-' || ch == '_';
-                       });
+    const bool valid = !value.empty() && value.size() <= 24 && std::all_of(value.begin(), value.end(), [](char ch) {
+      return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '-' || ch == '_';
+    });
     if (!valid) {
       return absl::InvalidArgumentError(
           absl::StrCat("scenario_prefix '", std::string(value), "' must be 1 to 24 of a-z, 0-9, '-', '_'"));
@@ -177,7 +175,8 @@ absl::Status ParseConfig(std::string_view text, ExperimentConfig& config) {
 }
 
 absl::Status ValidateConfig(const ExperimentConfig& c, bool need_servers) {
-  if (need_servers && c.router.empty()) return absl::InvalidArgumentError("need the router address (router = HOST:PORT)");
+  if (need_servers && c.router.empty())
+    return absl::InvalidArgumentError("need the router address (router = HOST:PORT)");
   if (need_servers && c.csdb.empty()) return absl::InvalidArgumentError("need the CSDB address (csdb = HOST:PORT)");
   if (c.penetration_experiment && c.penetrations.empty()) {
     return absl::InvalidArgumentError("penetrations is empty");

@@ -42,7 +42,7 @@ struct ExperimentConfig {
   bool strategy_statistics = true;
   // The report's peak-hour utilization figure shows these penetrations (those that were run).
   std::vector<double> utilization_penetrations = {0, 0.5, 1.0};
-  int jobs = 1;                       // evr-fleet processes at once
+  int jobs = 1;                         // evr-fleet processes at once
   std::string scenario_prefix = "exp";  // CSDB scenario = prefix + "-" + run name
   std::vector<std::string> fleet_args;  // passed to every evr-fleet as is
   std::string gnuplot = "gnuplot";      // a name looked up in PATH, or a path

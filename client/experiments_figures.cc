@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 std::string PercentLabel(double share) {
   const double percent = share * 100.0;
-  if (std::fabs(percent - std::round(percent)) < 1e-6) return absl::StrFormat("%d %%", static_cast<int>(std::round(percent)));
+  if (std::fabs(percent - std::round(percent)) < 1e-6)
+    return absl::StrFormat("%d %%", static_cast<int>(std::round(percent)));
   return absl::StrFormat("%.1f %%", percent);
 }
 
@@ -51,8 +52,7 @@ UtilizationCurve Curve(const std::vector<RunResult>& results, double p) {
 
 }  // namespace
 
-ReportData BuildReportData(const std::vector<RunResult>& results,
-                           const std::vector<double>& utilization_penetrations) {
+ReportData BuildReportData(const std::vector<RunResult>& results, const std::vector<double>& utilization_penetrations) {
   ReportData data;
   const std::vector<double> plain = Penetrations(results, "adaptive", false);
   for (double p : plain) {
@@ -129,8 +129,7 @@ ReportData BuildReportData(const std::vector<RunResult>& results,
 
 namespace {
 
-constexpr char kTerminal[] =
-    "set terminal svg size 860,520 dynamic enhanced font 'sans,12' background rgb 'white'\n";
+constexpr char kTerminal[] = "set terminal svg size 860,520 dynamic enhanced font 'sans,12' background rgb 'white'\n";
 
 std::string Hours(double seconds) { return absl::StrFormat("%.4f", seconds / 3600.0); }
 
@@ -175,8 +174,8 @@ Figure Figure1(const ReportData& data, const fs::path& dir) {
   gp << "EOD\nplot ";
   for (int l = 0; l < 4; ++l) {
     const int c = 2 + 4 * l;
-    gp << absl::StrFormat("'%s.dat' using ($1+%.1f):%d:%d:%d with yerrorlines lw 2 title 'Level %d', \\\n     ",
-                          f.stem, (l - 1.5) * 0.6, c, c + 2, c + 3, l);
+    gp << absl::StrFormat("'%s.dat' using ($1+%.1f):%d:%d:%d with yerrorlines lw 2 title 'Level %d', \\\n     ", f.stem,
+                          (l - 1.5) * 0.6, c, c + 2, c + 3, l);
   }
   gp << "$paper using 1:2:3 with points pt 6 ps 1.8 lw 2 lc variable title 'the paper at 10 %'\n";
   Write(dir / (f.stem + ".gp"), gp.str());
@@ -194,13 +193,14 @@ Figure Figure2(const ReportData& data, const fs::path& dir) {
         << Hours(p.waiting_all.mean) << '\n';
   }
   Write(dir / (f.stem + ".dat"), dat.str());
-  const std::string gp = absl::StrCat(
-      Header(f.stem, f.title),
-      "set xlabel 'CSDB penetration rate (%)'\nset ylabel 'time per vehicle (h)'\nset yrange [0:*]\n"
-      "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.85 border -1\n"
-      "set boxwidth 0.75\nset key outside top center horizontal\n",
-      "plot '", f.stem, ".dat' using 2:xtic(1) title 'Driving time', '' using 3 title 'Charging time', "
-      "'' using 4 title 'Waiting time'\n");
+  const std::string gp =
+      absl::StrCat(Header(f.stem, f.title),
+                   "set xlabel 'CSDB penetration rate (%)'\nset ylabel 'time per vehicle (h)'\nset yrange [0:*]\n"
+                   "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.85 border -1\n"
+                   "set boxwidth 0.75\nset key outside top center horizontal\n",
+                   "plot '", f.stem,
+                   ".dat' using 2:xtic(1) title 'Driving time', '' using 3 title 'Charging time', "
+                   "'' using 4 title 'Waiting time'\n");
   Write(dir / (f.stem + ".gp"), gp);
   return f;
 }
@@ -257,8 +257,8 @@ Figure Figure4(const ReportData& data, const fs::path& dir) {
       "set xlabel 'CSDB penetration rate (%)'\nset ylabel 'waiting time, level 3 (h)'\nset xrange [-5:105]\n"
       "set yrange [0:*]\nset key top right\n",
       "plot '", f.stem, ".dat' using ($1-0.4):2:4:5 with yerrorlines lw 2 title 'Without statistics', \\\n",
-      "     '' using ($1+0.4):6:8:9 with yerrorlines lw 2 title 'With statistics', \\\n",
-      "     '' using 1:($2*", kPaperStatisticsFactor,
+      "     '' using ($1+0.4):6:8:9 with yerrorlines lw 2 title 'With statistics', \\\n", "     '' using 1:($2*",
+      kPaperStatisticsFactor,
       ") with lines dt 2 lc rgb 'gray40' title 'half of without (the paper: statistics about halve it)'\n");
   Write(dir / (f.stem + ".gp"), gp);
   return f;
@@ -276,13 +276,14 @@ Figure Figure5(const ReportData& data, const fs::path& dir) {
         << Hours(b.total.mean) << '\n';
   }
   Write(dir / (f.stem + ".dat"), dat.str());
-  const std::string gp = absl::StrCat(
-      Header(f.stem, f.title),
-      "set ylabel 'time per vehicle (h)'\nset yrange [0:*]\nset xtics rotate by -30 left\n"
-      "set bmargin 7\nset rmargin 12\nset style data histograms\nset style histogram rowstacked\n"
-      "set style fill solid 0.85 border -1\nset boxwidth 0.75\nset key outside top center horizontal\n",
-      "plot '", f.stem, ".dat' using 2:xtic(1) title 'Driving time', '' using 3 title 'Charging time', "
-      "'' using 4 title 'Waiting time'\n");
+  const std::string gp =
+      absl::StrCat(Header(f.stem, f.title),
+                   "set ylabel 'time per vehicle (h)'\nset yrange [0:*]\nset xtics rotate by -30 left\n"
+                   "set bmargin 7\nset rmargin 12\nset style data histograms\nset style histogram rowstacked\n"
+                   "set style fill solid 0.85 border -1\nset boxwidth 0.75\nset key outside top center horizontal\n",
+                   "plot '", f.stem,
+                   ".dat' using 2:xtic(1) title 'Driving time', '' using 3 title 'Charging time', "
+                   "'' using 4 title 'Waiting time'\n");
   Write(dir / (f.stem + ".gp"), gp);
   return f;
 }
@@ -292,7 +293,8 @@ std::vector<std::string> SeriesTitles(const Figure& f, const ReportData& data) {
   if (f.stem == "fig1_waiting_by_level") {
     std::vector<std::string> t;
     for (size_t l = 0; l < 4; ++l) {
-      if (std::any_of(data.levels.begin(), data.levels.end(), [&](const LevelPoint& p) { return p.waiting[l].n > 0; })) {
+      if (std::any_of(data.levels.begin(), data.levels.end(),
+                      [&](const LevelPoint& p) { return p.waiting[l].n > 0; })) {
         t.push_back(absl::StrCat("Level ", l));
       }
     }

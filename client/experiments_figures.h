@@ -10,11 +10,11 @@
 namespace evr {
 
 // The paper's published results (Performance Evaluation section), shown beside ours.
-inline constexpr double kPaperWaitAt0S = 6 * 3600 + 3 * 60;  // 6:03 h average wait at 0 %
-inline constexpr double kPaperWaitAt100S = 11 * 60;          // 11 min at 100 %
+inline constexpr double kPaperWaitAt0S = 6 * 3600 + 3 * 60;                     // 6:03 h average wait at 0 %
+inline constexpr double kPaperWaitAt100S = 11 * 60;                             // 11 min at 100 %
 inline constexpr std::array<double, 4> kPaperWaitAt10H = {5.7, 5.4, 2.1, 1.7};  // L0..L3 at 10 %
-inline constexpr double kPaperStatisticsFactor = 0.5;        // statistics "approximately halve" L3 waits
-inline constexpr double kPaperSecondsPerVehicle = 13.4;      // simulation cost without the CSDB
+inline constexpr double kPaperStatisticsFactor = 0.5;    // statistics "approximately halve" L3 waits
+inline constexpr double kPaperSecondsPerVehicle = 13.4;  // simulation cost without the CSDB
 
 // The numbers behind the paper's five figures, averaged over seeds (one Stat per setting: its n
 // is the number of seeds that finished). Times in seconds.
@@ -48,15 +48,14 @@ struct ReportData {
 
 // `utilization_penetrations`: the curves of figure 3, those of them that were run; when none
 // was, the lowest and the highest penetration that was.
-ReportData BuildReportData(const std::vector<RunResult>& results,
-                           const std::vector<double>& utilization_penetrations);
+ReportData BuildReportData(const std::vector<RunResult>& results, const std::vector<double>& utilization_penetrations);
 
 struct Figure {
   std::string stem;   // "fig1_waiting_by_level": .dat, .gp and .svg share it
   std::string title;  // for the report
   bool has_data = false;
-  bool rendered = false;   // the .svg exists and passed the checks
-  std::string problem;     // why not rendered
+  bool rendered = false;  // the .svg exists and passed the checks
+  std::string problem;    // why not rendered
 };
 
 // Writes each figure's .dat and .gp into out_dir and runs `gnuplot` (name or path) on them

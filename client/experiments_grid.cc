@@ -1,11 +1,5 @@
 #include "client/experiments_grid.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -17,6 +11,12 @@
 #include <map>
 #include <set>
 #include <sstream>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -46,8 +46,8 @@ absl::StatusOr<std::vector<RunSpec>> ExpandGrid(const ExperimentConfig& config) 
     if (inserted) {
       (spec.statistics ? fed : sources).push_back(spec);
     } else if (std::fabs(it->second.penetration - spec.penetration) > 1e-9) {
-      return absl::InvalidArgumentError(absl::StrCat("penetrations ", it->second.penetration, " and ",
-                                                     spec.penetration, " give the same run name ", spec.name));
+      return absl::InvalidArgumentError(absl::StrCat("penetrations ", it->second.penetration, " and ", spec.penetration,
+                                                     " give the same run name ", spec.name));
     }
     return absl::OkStatus();
   };
@@ -103,16 +103,22 @@ bool RunIsDone(const std::string& out_dir, const std::string& name) {
   return fs::is_regular_file(fs::path(RunDir(out_dir, name)) / "summary.json", ec);
 }
 
-std::vector<std::string> FleetCommand(const RunSpec& run, const ExperimentConfig& config,
-                                      const std::string& out_dir) {
+std::vector<std::string> FleetCommand(const RunSpec& run, const ExperimentConfig& config, const std::string& out_dir) {
   std::vector<std::string> argv = {config.fleet,
-                                   "--router", config.router,
-                                   "--csdb", config.csdb,
-                                   "--vehicles", absl::StrCat(config.vehicles),
-                                   "--penetration", absl::StrFormat("%.6g", run.penetration),
-                                   "--strategy", run.strategy,
-                                   "--seed", absl::StrCat(run.seed),
-                                   "--scenario", absl::StrCat(config.scenario_prefix, "-", run.name),
+                                   "--router",
+                                   config.router,
+                                   "--csdb",
+                                   config.csdb,
+                                   "--vehicles",
+                                   absl::StrCat(config.vehicles),
+                                   "--penetration",
+                                   absl::StrFormat("%.6g", run.penetration),
+                                   "--strategy",
+                                   run.strategy,
+                                   "--seed",
+                                   absl::StrCat(run.seed),
+                                   "--scenario",
+                                   absl::StrCat(config.scenario_prefix, "-", run.name),
                                    "--no-progress"};
   if (run.statistics) {
     argv.push_back("--statistics");

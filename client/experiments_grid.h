@@ -32,8 +32,7 @@ std::string RunName(const std::string& strategy, double penetration, int seed, b
 absl::StatusOr<std::vector<RunSpec>> ExpandGrid(const ExperimentConfig& config);
 
 // The evr-fleet command line of one run (argv[0] = the fleet binary).
-std::vector<std::string> FleetCommand(const RunSpec& run, const ExperimentConfig& config,
-                                      const std::string& out_dir);
+std::vector<std::string> FleetCommand(const RunSpec& run, const ExperimentConfig& config, const std::string& out_dir);
 
 std::string RunDir(const std::string& out_dir, const std::string& name);
 
@@ -43,7 +42,7 @@ bool RunIsDone(const std::string& out_dir, const std::string& name);
 
 struct GridProgress {
   int total = 0;
-  int done = 0;     // finished now or earlier (skipped), failed included
+  int done = 0;  // finished now or earlier (skipped), failed included
   int failed = 0;
   int skipped = 0;  // already done before this invocation
   int running = 0;

@@ -1,7 +1,5 @@
 // evr-experiments: runs the paper's experiment grid with evr-fleet (one process per simulated
 // day, several at once with --jobs) and writes OUT/report.md with the paper's five figures.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +8,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -151,8 +151,8 @@ int Report(const Args& args) {
       spdlog::log(f.has_data ? spdlog::level::warn : spdlog::level::info, "figure {}: {}", f.stem, f.problem);
     }
   }
-  std::printf("report: %s (%d runs, %d failed or unfinished; %d of 5 figures drawn)\n",
-              outcome->report_path.c_str(), outcome->runs_ok + outcome->runs_failed, outcome->runs_failed, drawn);
+  std::printf("report: %s (%d runs, %d failed or unfinished; %d of 5 figures drawn)\n", outcome->report_path.c_str(),
+              outcome->runs_ok + outcome->runs_failed, outcome->runs_failed, drawn);
   return outcome->runs_failed > 0 ? 3 : 0;
 }
 

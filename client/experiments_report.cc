@@ -88,8 +88,7 @@ void PaperComparison(std::ostringstream& md, const std::vector<RunResult>& resul
                     : std::string("none (no waiting at 0 %)");
   }
   md << "| reduction of waiting, 0 % → 100 % | "
-     << absl::StrFormat("%.0f %%", 100.0 * (1.0 - kPaperWaitAt100S / kPaperWaitAt0S)) << " | " << reduction
-     << " |\n";
+     << absl::StrFormat("%.0f %%", 100.0 * (1.0 - kPaperWaitAt100S / kPaperWaitAt0S)) << " | " << reduction << " |\n";
   for (size_t l = 0; l < 4; ++l) {
     md << "| waiting at 10 % penetration, level " << l << " | " << absl::StrFormat("%.1f h", kPaperWaitAt10H[l])
        << " | ";
@@ -106,12 +105,12 @@ void PaperComparison(std::ostringstream& md, const std::vector<RunResult>& resul
   }
   const Stat ratio = Summarize(ratios);
   md << "| level 3 waiting with / without statistics | ≈ " << kPaperStatisticsFactor << " (\"approximately halves\") | "
-     << (ratio.n == 0 ? std::string("not run")
-                      : absl::StrCat(Plain(ratio, "%.2f"), " over ", ratio.n, " penetrations"))
+     << (ratio.n == 0 ? std::string("not run") : absl::StrCat(Plain(ratio, "%.2f"), " over ", ratio.n, " penetrations"))
      << " |\n";
   const auto groups = StrategyGroups(d);
   if (groups.empty()) {
-    md << "| strategy ranking by total trip time | adaptive best, min-charge close second, economic worst | not run |\n";
+    md << "| strategy ranking by total trip time | adaptive best, min-charge close second, economic worst | not run "
+          "|\n";
   } else {
     for (const auto& g : groups) {
       std::vector<std::string> names;
@@ -216,7 +215,8 @@ std::string RenderReportMarkdown(const std::vector<RunResult>& results, const Re
     md << '\n';
   }
 
-  FigureHeading(md, 2, figures[1], "Mean driving, charging and waiting time of all vehicles (adaptive, no statistics).");
+  FigureHeading(md, 2, figures[1],
+                "Mean driving, charging and waiting time of all vehicles (adaptive, no statistics).");
   if (!d.levels.empty()) {
     md << "| penetration | seeds | driving | charging | waiting | total |\n|---|---|---|---|---|---|\n";
     for (const LevelPoint& p : d.levels) {
@@ -247,8 +247,8 @@ std::string RenderReportMarkdown(const std::vector<RunResult>& results, const Re
       const double n = static_cast<double>(c.stations.size());
       md << "| " << PercentLabel(c.penetration) << " | " << c.runs << " | " << c.stations.size() << " | "
          << absl::StrFormat("%.3f", n > 0 ? sum / n : 0.0) << " | "
-         << absl::StrFormat("%.3f", c.stations.empty() ? 0.0 : c.stations.front().second) << " | " << high
-         << " | " << low << " | " << absl::StrJoin(top, ", ") << " |\n";
+         << absl::StrFormat("%.3f", c.stations.empty() ? 0.0 : c.stations.front().second) << " | " << high << " | "
+         << low << " | " << absl::StrJoin(top, ", ") << " |\n";
     }
     md << '\n';
   }
@@ -289,7 +289,8 @@ std::string RenderReportMarkdown(const std::vector<RunResult>& results, const Re
   md << "## Runs\n\n";
   std::map<std::string, int> settings;
   for (const RunResult& r : results) {
-    if (r.ok) ++settings[absl::StrCat(r.strategy, " at ", PercentLabel(r.penetration), r.statistics ? ", statistics" : "")];
+    if (r.ok)
+      ++settings[absl::StrCat(r.strategy, " at ", PercentLabel(r.penetration), r.statistics ? ", statistics" : "")];
   }
   md << ok << " finished runs in " << settings.size() << " settings.";
   if (bad > 0) {

@@ -18,10 +18,9 @@ namespace evr {
 namespace fs = std::filesystem;
 namespace {
 
-
 // A CSV with a header, read into column-name -> value maps; `required` columns must exist.
-absl::StatusOr<std::vector<std::map<std::string, std::string>>> ReadCsvTable(
-    const fs::path& path, const std::vector<std::string>& required) {
+absl::StatusOr<std::vector<std::map<std::string, std::string>>> ReadCsvTable(const fs::path& path,
+                                                                             const std::vector<std::string>& required) {
   std::string text;
   if (!ReadFile(path, text)) return absl::NotFoundError(absl::StrCat(path.filename().string(), " is missing"));
   CsvReader reader(text, ',');
@@ -228,12 +227,12 @@ std::vector<const RunResult*> SelectRuns(const std::vector<RunResult>& results, 
   return out;
 }
 
-std::vector<double> Penetrations(const std::vector<RunResult>& results, const std::string& strategy,
-                                 bool statistics) {
+std::vector<double> Penetrations(const std::vector<RunResult>& results, const std::string& strategy, bool statistics) {
   std::vector<double> out;
   for (const RunResult& r : results) {
     if (!r.ok || r.strategy != strategy || r.statistics != statistics) continue;
-    const bool known = std::any_of(out.begin(), out.end(), [&](double p) { return std::fabs(p - r.penetration) < 1e-6; });
+    const bool known =
+        std::any_of(out.begin(), out.end(), [&](double p) { return std::fabs(p - r.penetration) < 1e-6; });
     if (!known) out.push_back(r.penetration);
   }
   std::sort(out.begin(), out.end());

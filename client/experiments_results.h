@@ -87,8 +87,7 @@ std::vector<const RunResult*> SelectRuns(const std::vector<RunResult>& results, 
                                          double penetration, bool statistics);
 
 // The distinct penetrations of the readable runs of a strategy and statistics flag, ascending.
-std::vector<double> Penetrations(const std::vector<RunResult>& results, const std::string& strategy,
-                                 bool statistics);
+std::vector<double> Penetrations(const std::vector<RunResult>& results, const std::string& strategy, bool statistics);
 
 // The whole file into `out`; false when it cannot be opened.
 bool ReadFile(const std::filesystem::path& path, std::string& out);

@@ -64,9 +64,9 @@ struct LegPlan {
   double length_m = 0;
   double soc_start = 0;
   double soc_end = 0;
-  std::vector<uint32_t> nodes;           // with want_nodes
-  std::vector<double> node_time_s;       // from the leg's start
-  std::vector<double> node_energy_kwh;   // from the leg's start
+  std::vector<uint32_t> nodes;          // with want_nodes
+  std::vector<double> node_time_s;      // from the leg's start
+  std::vector<double> node_energy_kwh;  // from the leg's start
 };
 
 struct StopPlan {
@@ -147,8 +147,8 @@ class CsdbApi {
   virtual absl::Status Report(const std::string& scenario, uint32_t station, const std::vector<PointStatus>& points,
                               double now) = 0;
   virtual absl::StatusOr<std::vector<double>> EstimateWaits(const std::string& scenario,
-                                                            const std::vector<WaitQuery>& queries,
-                                                            bool use_statistics, double now) = 0;
+                                                            const std::vector<WaitQuery>& queries, bool use_statistics,
+                                                            double now) = 0;
   // Opens a Watch stream for `vehicle`; `sink` runs on any thread. Returns once the server has
   // registered the watch (so that later writes are seen by it). `expected_initial` is the number of
   // the vehicle's stops in the future (the server reports each once at the start).
@@ -176,7 +176,7 @@ class LatencyRecorder {
   };
   // Bucket upper bounds in ms, 1-2-5 steps: fine enough to see a loopback call (0.1-1 ms) apart
   // from a plan (1-100 ms) and a stall (seconds).
-  static constexpr std::array<double, 15> kHistogramUpperMs = {0.1, 0.2, 0.5, 1,   2,   5,    10,  20,
+  static constexpr std::array<double, 15> kHistogramUpperMs = {0.1, 0.2, 0.5, 1,   2,    5,    10,  20,
                                                                50,  100, 200, 500, 1000, 2000, 5000};
   void Record(const std::string& method, double ms, bool ok);
   uint64_t total_calls() const;

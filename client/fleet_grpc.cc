@@ -148,7 +148,8 @@ absl::StatusOr<DatasetSummary> GrpcRouter::Info() {
   grpc::ClientContext ctx;
   ctx.set_deadline(Deadline(10));
   ctx.set_wait_for_ready(true);  // the server may still be starting
-  const grpc::Status s = Timed(latency_, "router.GetDatasetInfo", [&] { return stub_->GetDatasetInfo(&ctx, req, &resp); });
+  const grpc::Status s =
+      Timed(latency_, "router.GetDatasetInfo", [&] { return stub_->GetDatasetInfo(&ctx, req, &resp); });
   if (!s.ok()) return ToAbsl(s);
   DatasetSummary out;
   out.path = resp.path();
@@ -160,8 +161,8 @@ absl::StatusOr<DatasetSummary> GrpcRouter::Info() {
     out.stations[*id] = {st.node(), st.charge_points(), st.max_power_kw()};
   }
   if (out.stations.size() != resp.stations()) {
-    return absl::InternalError(absl::StrCat("GetDatasetInfo listed ", out.stations.size(), " of ", resp.stations(),
-                                            " stations"));
+    return absl::InternalError(
+        absl::StrCat("GetDatasetInfo listed ", out.stations.size(), " of ", resp.stations(), " stations"));
   }
   return out;
 }
@@ -356,7 +357,8 @@ absl::StatusOr<std::vector<double>> GrpcCsdb::EstimateWaits(const std::string& s
   }
   csdbpb::EstimateWaitsResponse resp;
   auto ctx = Context(false);
-  const grpc::Status s = Timed(latency_, "csdb.EstimateWaits", [&] { return stub_->EstimateWaits(ctx.get(), req, &resp); });
+  const grpc::Status s =
+      Timed(latency_, "csdb.EstimateWaits", [&] { return stub_->EstimateWaits(ctx.get(), req, &resp); });
   if (!s.ok()) return ToAbsl(s);
   std::vector<double> out;
   for (const csdbpb::WaitEstimate& e : resp.estimates()) out.push_back(e.wait());

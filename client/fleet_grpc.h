@@ -4,14 +4,14 @@
 // The fleet's RouterApi and CsdbApi over gRPC (proto/router.proto, proto/csdb.proto). Every call
 // is timed into a LatencyRecorder under its method name.
 
-#include <grpcpp/grpcpp.h>
-
 #include <atomic>
 #include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+
+#include <grpcpp/grpcpp.h>
 
 #include "client/fleet_api.h"
 #include "proto/csdb.grpc.pb.h"

@@ -1,7 +1,4 @@
 // evr-fleet: one simulated day of an EV fleet against a running router-server and csdb-server.
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +9,9 @@
 #include <optional>
 #include <sstream>
 #include <string>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -181,8 +181,8 @@ int Run(const Args& args) {
   draw.battery_max_kwh = args.battery_max;
   draw.seed = args.seed;
   DatasetDistances* dist = distances->get();
-  absl::StatusOr<DrawnTrips> trips =
-      DrawTrips(dist->nodes(), [dist](uint32_t a, uint32_t b) { return dist->RouteKm(a, b); }, draw);
+  absl::StatusOr<DrawnTrips> trips = DrawTrips(
+      dist->nodes(), [dist](uint32_t a, uint32_t b) { return dist->RouteKm(a, b); }, draw);
   if (!trips.ok()) {
     spdlog::error("drawing trips: {}", trips.status().message());
     return 1;

@@ -58,8 +58,9 @@ absl::Status WriteFile(const std::filesystem::path& path, const std::string& tex
 std::string Hours(double s) { return fmt::format("{:.2f} h", s / 3600); }
 
 std::string MeansJson(const Means& m) {
-  return fmt::format(R"("vehicles":{},"mean_waiting_s":{:.3f},"mean_driving_s":{:.3f},"mean_charging_s":{:.3f},"mean_total_s":{:.3f})",
-                     m.vehicles, m.Mean(m.waiting), m.Mean(m.driving), m.Mean(m.charging), m.Mean(m.total));
+  return fmt::format(
+      R"("vehicles":{},"mean_waiting_s":{:.3f},"mean_driving_s":{:.3f},"mean_charging_s":{:.3f},"mean_total_s":{:.3f})",
+      m.vehicles, m.Mean(m.waiting), m.Mean(m.driving), m.Mean(m.charging), m.Mean(m.total));
 }
 
 }  // namespace
@@ -83,9 +84,10 @@ std::string SummaryMarkdown(const RunInfo& info, const SimResult& result,
                     result.vehicles.size(), info.penetration * 100, info.strategy, info.seed);
   md += fmt::format("| statistics | {} |\n", info.statistics ? "yes" : "no");
   if (info.distance_scaled) {
-    md += fmt::format("| trip distance | {:.0f} km +- 10 % (scaled: the map's estimated diameter is {:.0f} km, below "
-                      "the requested {:.0f} km; 60 % of it) |\n",
-                      info.distance_km, info.diameter_km, info.requested_km);
+    md += fmt::format(
+        "| trip distance | {:.0f} km +- 10 % (scaled: the map's estimated diameter is {:.0f} km, below "
+        "the requested {:.0f} km; 60 % of it) |\n",
+        info.distance_km, info.diameter_km, info.requested_km);
   } else {
     md += fmt::format("| trip distance | {:.0f} km +- 10 % |\n", info.distance_km);
   }

@@ -28,8 +28,8 @@ struct RunInfo {
   std::string router, csdb;
 };
 
-// "station,weekday,hour,utilization" (station: the numeric id): the day's hourly utilization as Monday (weekday 0), every
-// station and hour; the format ImportStatistics reads (feed it to --statistics).
+// "station,weekday,hour,utilization" (station: the numeric id): the day's hourly utilization as Monday (weekday 0),
+// every station and hour; the format ImportStatistics reads (feed it to --statistics).
 std::string StatisticsCsv(const SimResult& result, const std::vector<StationSpec>& stations);
 
 // The human summary (Markdown tables), as printed on stdout and written to summary.md.

@@ -21,10 +21,14 @@ namespace evr::fleet {
 
 const char* VehicleStatusName(VehicleStatus status) {
   switch (status) {
-    case VehicleStatus::kPending: return "pending";
-    case VehicleStatus::kOk: return "ok";
-    case VehicleStatus::kUnreachable: return "unreachable";
-    case VehicleStatus::kFailed: return "failed";
+    case VehicleStatus::kPending:
+      return "pending";
+    case VehicleStatus::kOk:
+      return "ok";
+    case VehicleStatus::kUnreachable:
+      return "unreachable";
+    case VehicleStatus::kFailed:
+      return "failed";
   }
   return "pending";
 }
@@ -196,7 +200,8 @@ absl::Status Simulation::CheckPlan(const TripPlan& plan) const {
     return absl::InternalError(absl::StrCat("plan has ", plan.legs.size(), " legs for ", plan.stops.size(), " stops"));
   }
   for (const StopPlan& s : plan.stops) {
-    if (s.station >= stations_.size()) return absl::InternalError(absl::StrCat("plan stops at unknown station ", s.station));
+    if (s.station >= stations_.size())
+      return absl::InternalError(absl::StrCat("plan stops at unknown station ", s.station));
   }
   for (const LegPlan& l : plan.legs) {
     if (!(l.duration_s >= 0) || !std::isfinite(l.energy_kwh) || l.node_time_s.size() != l.nodes.size() ||
@@ -364,11 +369,11 @@ void Simulation::ReportStation(uint32_t station, double time) {
     report[p].charging = free_at[p] > time;
     report[p].expected_end = report[p].charging ? free_at[p] : 0;
   }
-  const bool same = report.size() == st.last_report.size() &&
-                    std::equal(report.begin(), report.end(), st.last_report.begin(),
-                               [](const PointStatus& a, const PointStatus& b) {
-                                 return a.charging == b.charging && a.expected_end == b.expected_end;
-                               });
+  const bool same =
+      report.size() == st.last_report.size() &&
+      std::equal(report.begin(), report.end(), st.last_report.begin(), [](const PointStatus& a, const PointStatus& b) {
+        return a.charging == b.charging && a.expected_end == b.expected_end;
+      });
   if (same) return;
   st.last_report = report;
   CountWrite(csdb_->Report(options_.scenario, station, report, time), "report");
@@ -402,8 +407,8 @@ void Simulation::OnLegEnd(Vehicle& v, const Event& e) {
     if (plan.ok()) {
       ++v.result.replans;
       Adopt(v, *std::move(plan), t);
-      const bool charge_here = !v.plan.stops.empty() && v.plan.stops[0].station == here &&
-                               v.plan.legs[0].duration_s < kEmptyLegS;
+      const bool charge_here =
+          !v.plan.stops.empty() && v.plan.stops[0].station == here && v.plan.legs[0].duration_s < kEmptyLegS;
       if (charge_here) {
         EnterStation(v, 0, t);
       } else {
@@ -476,11 +481,21 @@ void Simulation::Process(const Event& e) {
     return;
   }
   switch (e.kind) {
-    case EventKind::kDepart: OnDepart(v, e); break;
-    case EventKind::kLegEnd: OnLegEnd(v, e); break;
-    case EventKind::kChargeDone: OnChargeDone(v, e.time); break;
-    case EventKind::kReplan: OnReplan(v, e); break;
-    case EventKind::kSwitch: OnSwitch(v, e.time); break;
+    case EventKind::kDepart:
+      OnDepart(v, e);
+      break;
+    case EventKind::kLegEnd:
+      OnLegEnd(v, e);
+      break;
+    case EventKind::kChargeDone:
+      OnChargeDone(v, e.time);
+      break;
+    case EventKind::kReplan:
+      OnReplan(v, e);
+      break;
+    case EventKind::kSwitch:
+      OnSwitch(v, e.time);
+      break;
   }
 }
 
@@ -566,7 +581,8 @@ absl::StatusOr<SimResult> Simulation::Run() {
   Prefetch(kDayStart, std::numeric_limits<double>::infinity());
   const double w = options_.window_s > 0 ? options_.window_s : 60;
   const double horizon = kDayStart + options_.max_sim_s;
-  double window_start = events_.empty() ? kDayStart : kDayStart + std::floor((events_.begin()->time - kDayStart) / w) * w;
+  double window_start =
+      events_.empty() ? kDayStart : kDayStart + std::floor((events_.begin()->time - kDayStart) / w) * w;
   while (!events_.empty()) {
     if (window_start >= horizon) break;
     const double window_end = window_start + w;

@@ -76,7 +76,7 @@ struct StationHour {
 
 struct SimCounters {
   uint64_t plans = 0;
-  uint64_t plan_errors = 0;  // failed re-plans (the vehicle kept its plan)
+  uint64_t plan_errors = 0;   // failed re-plans (the vehicle kept its plan)
   uint64_t watch_events = 0;  // changes received (first reports not counted)
   uint64_t watch_replans = 0;
   uint64_t writes = 0;  // announce, cancel and status calls

@@ -6,8 +6,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "router/search/contraction_hierarchy.h"
-#include "router/storage/dataset.h"
 #include "router/search/routing_data.h"
+#include "router/storage/dataset.h"
 #include "router/storage/routing_sections.h"
 
 namespace evr::fleet {

@@ -79,9 +79,8 @@ absl::Status Database::CheckStation(uint32_t id) const {
 absl::Status Database::CheckArrival(TimeMs arrival, TimeMs now, absl::string_view what, int64_t index) const {
   if (arrival > now + options_.max_horizon) {
     const std::string name = index < 0 ? std::string(what) : absl::StrCat(what, " ", index);
-    return absl::InvalidArgumentError(absl::StrCat(name, " is ", ToSeconds(arrival - now),
-                                                   " s after now; at most ", ToSeconds(options_.max_horizon),
-                                                   " s ahead are accepted"));
+    return absl::InvalidArgumentError(absl::StrCat(name, " is ", ToSeconds(arrival - now), " s after now; at most ",
+                                                   ToSeconds(options_.max_horizon), " s ahead are accepted"));
   }
   return absl::OkStatus();
 }
@@ -182,8 +181,8 @@ absl::StatusOr<Written> Database::ReportStatus(absl::string_view scenario, uint3
   std::vector<PointReport> reports;
   for (const PointUpdate& u : updates) {
     if (u.point >= points) {
-      return absl::InvalidArgumentError(absl::StrCat("station ", station, " has ", points,
-                                                     " charge points (0..", points - 1, "), not ", u.point));
+      return absl::InvalidArgumentError(
+          absl::StrCat("station ", station, " has ", points, " charge points (0..", points - 1, "), not ", u.point));
     }
     if (u.expected_end) {
       if (absl::Status st = CheckArrival(*u.expected_end, now, "expected end of point", u.point); !st.ok()) return st;
@@ -266,7 +265,7 @@ absl::StatusOr<Scenario::StationView> Database::ViewStation(absl::string_view sc
 }
 
 absl::StatusOr<std::vector<std::pair<StopKey, StopSpec>>> Database::VehicleStops(absl::string_view scenario,
-                                                                                  const std::string& vehicle) const {
+                                                                                 const std::string& vehicle) const {
   absl::StatusOr<std::shared_ptr<Scenario>> s = Find(scenario);
   if (!s.ok()) return s.status();
   return (*s)->VehicleStops(vehicle);

@@ -24,10 +24,10 @@ namespace evr::csdb {
 inline constexpr absl::string_view kDefaultScenario = "default";
 
 struct DatabaseOptions {
-  Clock clock = WallClockMs;                   // "now" for calls that bring none
+  Clock clock = WallClockMs;                       // "now" for calls that bring none
   DurationMs assumed_session = 30 * kMsPerMinute;  // an occupied point without a known end
-  DurationMs max_horizon = 7 * kMsPerDay;      // arrivals further ahead are refused
-  size_t max_batch = 10'000;                   // stops, reports or queries in one call
+  DurationMs max_horizon = 7 * kMsPerDay;          // arrivals further ahead are refused
+  size_t max_batch = 10'000;                       // stops, reports or queries in one call
 };
 
 // A write has been applied in memory; `ticket` says when it is durable (Database::WhenDurable).
@@ -66,15 +66,15 @@ class Database {
   std::vector<ScenarioRow> ListScenarios() const;
   absl::StatusOr<ScenarioRow> GetScenario(absl::string_view name) const;
 
-  absl::StatusOr<Written> AnnounceStops(absl::string_view scenario, const std::string& vehicle,
-                                        const std::string& trip, std::span<const StopSpec> stops, bool replace_trip,
-                                        std::optional<TimeMs> now, AnnounceResult* result);
+  absl::StatusOr<Written> AnnounceStops(absl::string_view scenario, const std::string& vehicle, const std::string& trip,
+                                        std::span<const StopSpec> stops, bool replace_trip, std::optional<TimeMs> now,
+                                        AnnounceResult* result);
   absl::StatusOr<Written> CancelStops(absl::string_view scenario, const std::string& vehicle, const std::string& trip,
                                       std::optional<uint32_t> index, std::optional<TimeMs> now, int* removed);
   absl::StatusOr<Written> ReportStatus(absl::string_view scenario, uint32_t station,
                                        std::span<const PointUpdate> updates, std::optional<TimeMs> now);
-  absl::StatusOr<Written> ImportStatistics(absl::string_view scenario, absl::string_view csv,
-                                           std::optional<TimeMs> now, size_t* rows);
+  absl::StatusOr<Written> ImportStatistics(absl::string_view scenario, absl::string_view csv, std::optional<TimeMs> now,
+                                           size_t* rows);
   absl::StatusOr<std::string> ExportStatistics(absl::string_view scenario) const;
 
   absl::Status EstimateWaits(absl::string_view scenario, std::span<const EstimateQuery> queries, bool use_statistics,
@@ -84,12 +84,11 @@ class Database {
   // optional clock); out[i] belongs to stations[i]. Evaluated with max(t, now) for t, a profile
   // gives what EstimateWaits answers at this moment.
   absl::Status EstimateWaitProfiles(absl::string_view scenario, std::span<const StationId> stations,
-                                    bool use_statistics, TimeMs now, TimeMs until,
-                                    std::vector<WaitProfile>* out) const;
+                                    bool use_statistics, TimeMs now, TimeMs until, std::vector<WaitProfile>* out) const;
   absl::StatusOr<Scenario::StationView> ViewStation(absl::string_view scenario, uint32_t station,
                                                     std::optional<TimeMs> now) const;
   absl::StatusOr<std::vector<std::pair<StopKey, StopSpec>>> VehicleStops(absl::string_view scenario,
-                                                                          const std::string& vehicle) const;
+                                                                         const std::string& vehicle) const;
 
   // Level-3 route updates: `callback` hears about `vehicle`'s stops whose wait moved by more than
   // `threshold` (first a report of each current stop). It runs under the scenario's lock and must

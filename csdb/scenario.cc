@@ -38,10 +38,12 @@ uint64_t Scenario::Submit(std::vector<Mutation> batch) {
   // Even an empty batch is submitted: its ticket then waits for earlier writes it may repeat.
   if (dropped_) return 0;
   for (Mutation& m : batch) {
-    std::visit([this](auto& row) {
-      if constexpr (requires { row.scenario; }) row.scenario = options_.name;
-      if constexpr (std::is_same_v<std::decay_t<decltype(row)>, ClearScenario>) row.name = options_.name;
-    }, m);
+    std::visit(
+        [this](auto& row) {
+          if constexpr (requires { row.scenario; }) row.scenario = options_.name;
+          if constexpr (std::is_same_v<std::decay_t<decltype(row)>, ClearScenario>) row.name = options_.name;
+        },
+        m);
   }
   return submit_ ? submit_(std::move(batch)) : 0;
 }
@@ -119,8 +121,8 @@ WaitProfile Scenario::ProfileLocked(const StationState* st, TimeMs until, bool u
   return line.Profile(until);
 }
 
-void Scenario::EstimateWaitProfiles(std::span<const StationId> stations, bool use_statistics, TimeMs now,
-                                    TimeMs until, std::vector<WaitProfile>* out) {
+void Scenario::EstimateWaitProfiles(std::span<const StationId> stations, bool use_statistics, TimeMs now, TimeMs until,
+                                    std::vector<WaitProfile>* out) {
   const size_t n = stations.empty() ? stations_->size() : stations.size();
   const auto id = [&](size_t i) { return stations.empty() ? static_cast<uint32_t>(i) : stations[i].value(); };
   const TimeMs t = std::max(until, now);

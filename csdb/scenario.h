@@ -136,8 +136,8 @@ class Scenario {
   struct StationState {
     explicit StationState(uint32_t points);
     std::vector<TimeMs> busy_until;
-    Timeline plain;       // planned stops only
-    Timeline with_stats;  // planned + statistical stops
+    Timeline plain;          // planned stops only
+    Timeline with_stats;     // planned + statistical stops
     TimeMs stats_until = 0;  // statistical stops exist for arrivals before this
     UtilizationBuckets learned;
     UtilizationBuckets published;

@@ -1,9 +1,9 @@
 #include "csdb/sqlite_store.h"
 
-#include <sqlite3.h>
-
 #include <cstring>
 #include <type_traits>
+
+#include <sqlite3.h>
 
 #include "absl/strings/str_cat.h"
 
@@ -90,16 +90,16 @@ class Statement {
 
 absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path, SqliteOptions options) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                      nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr) !=
+      SQLITE_OK) {
     absl::Status s = absl::FailedPreconditionError(
         absl::StrCat("cannot open store '", path, "': ", db ? sqlite3_errmsg(db) : "out of memory"));
     sqlite3_close(db);
     return s;
   }
-  for (const char* sql : {"PRAGMA journal_mode=WAL", options.synchronous_full ? "PRAGMA synchronous=FULL"
-                                                                             : "PRAGMA synchronous=NORMAL",
-                          kSchema}) {
+  for (const char* sql :
+       {"PRAGMA journal_mode=WAL", options.synchronous_full ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL",
+        kSchema}) {
     if (absl::Status s = Exec(db, sql); !s.ok()) {
       sqlite3_close(db);
       return absl::FailedPreconditionError(absl::StrCat("store '", path, "': ", s.message()));
@@ -236,7 +236,10 @@ absl::Status SqliteStore::Write(const std::vector<std::vector<Mutation>>& batche
     for (const Mutation& m : batch) {
       if (!status.ok()) break;
       if (const auto* r = std::get_if<ScenarioRow>(&m)) {
-        status = put_scenario.Bind(1, r->name).Bind(2, int64_t{r->weekday_statistics}).Bind(3, int64_t{r->learn_statistics}).Run();
+        status = put_scenario.Bind(1, r->name)
+                     .Bind(2, int64_t{r->weekday_statistics})
+                     .Bind(3, int64_t{r->learn_statistics})
+                     .Run();
       } else if (const auto* d = std::get_if<DropScenario>(&m)) {
         status = drop_scenario.Bind(1, d->name).Run();
         if (status.ok()) status = clear_stops.Bind(1, d->name).Run();
@@ -245,17 +248,25 @@ absl::Status SqliteStore::Write(const std::vector<std::vector<Mutation>>& batche
         status = clear_stops.Bind(1, c->name).Run();
         if (status.ok()) status = (c->keep_statistics ? clear_live : clear_stations).Bind(1, c->name).Run();
       } else if (const auto* s = std::get_if<StopRow>(&m)) {
-        status = put_stop.Bind(1, s->scenario).Bind(2, s->vehicle).Bind(3, s->trip).Bind(4, int64_t{s->index})
-                     .Bind(5, int64_t{s->station}).Bind(6, s->arrival).Bind(7, s->duration)
-                     .Bind(8, static_cast<int64_t>(s->order)).Run();
+        status = put_stop.Bind(1, s->scenario)
+                     .Bind(2, s->vehicle)
+                     .Bind(3, s->trip)
+                     .Bind(4, int64_t{s->index})
+                     .Bind(5, int64_t{s->station})
+                     .Bind(6, s->arrival)
+                     .Bind(7, s->duration)
+                     .Bind(8, static_cast<int64_t>(s->order))
+                     .Run();
       } else if (const auto* x = std::get_if<DeleteStop>(&m)) {
         status = delete_stop.Bind(1, x->scenario).Bind(2, x->vehicle).Bind(3, x->trip).Bind(4, int64_t{x->index}).Run();
       } else if (const auto* st = std::get_if<StationRow>(&m)) {
-        status = put_station.Bind(1, st->scenario).Bind(2, int64_t{st->station})
+        status = put_station.Bind(1, st->scenario)
+                     .Bind(2, int64_t{st->station})
                      .BindBlob(3, st->busy_until.data(), st->busy_until.size() * sizeof(TimeMs))
                      .BindBlob(4, st->learned.busy_ms.data(), 2 * kStatisticBuckets * sizeof(double))
                      .BindBlob(5, st->published.busy_ms.data(), 2 * kStatisticBuckets * sizeof(double))
-                     .Bind(6, st->last_observed).Run();
+                     .Bind(6, st->last_observed)
+                     .Run();
       }
     }
   }

@@ -48,7 +48,7 @@ class SqliteStore final : public Store {
   uint64_t submitted_ = 0;  // tickets handed out
   uint64_t durable_ = 0;    // tickets committed
   uint64_t transactions_ = 0;
-  absl::Status failure_;    // sticky: after a failed commit nothing more is durable
+  absl::Status failure_;  // sticky: after a failed commit nothing more is durable
   bool closing_ = false;
   std::multimap<uint64_t, std::function<void(absl::Status)>> waiters_;
   std::thread writer_;

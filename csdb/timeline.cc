@@ -7,7 +7,9 @@
 namespace evr::csdb {
 namespace {
 
-TimeMs Departure(TimeMs start, DurationMs duration) { return start >= kNever ? kNever : std::min(start + duration, kNever); }
+TimeMs Departure(TimeMs start, DurationMs duration) {
+  return start >= kNever ? kNever : std::min(start + duration, kNever);
+}
 
 }  // namespace
 

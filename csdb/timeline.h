@@ -93,8 +93,7 @@ class Timeline {
 
 // The paper's procedure run from scratch, with point identities and no shortcuts: the reference
 // the incremental Timeline is tested against. Stops with arrival <= now or >= t are ignored.
-TimeMs ReferenceStartTime(std::span<const TimeMs> free_at, std::span<const Timeline::Stop> stops, TimeMs now,
-                          TimeMs t);
+TimeMs ReferenceStartTime(std::span<const TimeMs> free_at, std::span<const Timeline::Stop> stops, TimeMs now, TimeMs t);
 
 }  // namespace evr::csdb
 

@@ -1,17 +1,17 @@
 // csdb-call: calls one method of the CSDB with a JSON request and prints the JSON answer (one
 // line per message for the streaming Watch). A small stand-in for grpcurl, which Debian lacks.
-#include <google/protobuf/descriptor.h>
-#include <google/protobuf/message.h>
-#include <google/protobuf/util/json_util.h>
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
-
 #include <cstdio>
 #include <iostream>
 #include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
 
 #include "absl/strings/str_cat.h"
 #include "proto/csdb.grpc.pb.h"
@@ -91,7 +91,8 @@ int Run(int argc, char** argv) {
   auto channel = grpc::CreateChannel(target, grpc::InsecureChannelCredentials());
   grpc::GenericStub stub(channel);
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
   if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
   const std::string path = "/" + service->full_name() + "/" + method->name();
   grpc::CompletionQueue cq;

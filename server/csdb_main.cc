@@ -83,9 +83,9 @@ int Run(int argc, char** argv) {
 
   const sigset_t signals = server::BlockTerminationSignals();
 
-  absl::StatusOr<std::vector<csdb::Station>> stations =
-      o.dataset.empty() ? server::LoadStationsFromFile(o.stations, o.filter)
-                               : server::LoadStationsFromDataSet(o.dataset);
+  absl::StatusOr<std::vector<csdb::Station>> stations = o.dataset.empty()
+                                                            ? server::LoadStationsFromFile(o.stations, o.filter)
+                                                            : server::LoadStationsFromDataSet(o.dataset);
   if (!stations.ok()) {
     spdlog::error("stations: {}", stations.status().message());
     return 1;
@@ -94,8 +94,7 @@ int Run(int argc, char** argv) {
 
   std::unique_ptr<csdb::SqliteStore> store;
   if (o.store != "none") {
-    absl::StatusOr<std::unique_ptr<csdb::SqliteStore>> opened =
-        csdb::SqliteStore::Open(o.store, {o.sync_full});
+    absl::StatusOr<std::unique_ptr<csdb::SqliteStore>> opened = csdb::SqliteStore::Open(o.store, {o.sync_full});
     if (!opened.ok()) {
       spdlog::error("{}", opened.status().message());
       return 1;

@@ -32,8 +32,7 @@ double WallClockSeconds() {
 
 }  // namespace
 
-CsdbOracle::CsdbOracle(csdbpb::Csdb::StubInterface* stub, Options options)
-    : stub_(stub), options_(std::move(options)) {
+CsdbOracle::CsdbOracle(csdbpb::Csdb::StubInterface* stub, Options options) : stub_(stub), options_(std::move(options)) {
   if (options_.per_batch) mode_ = Mode::kBatch;
 }
 
@@ -45,7 +44,7 @@ void CsdbOracle::Fail(absl::StatusCode code, std::string message) const {
 bool CsdbOracle::Fetch(std::optional<double> latest_s) const {
   // The window is relative to the CSDB's now, which the client knows only once it has answered
   // (or when the request brings it).
-  const double now_s = options_.now                ? *options_.now
+  const double now_s = options_.now               ? *options_.now
                        : mode_ == Mode::kProfiles ? static_cast<double>(profiles_.now_ms) / 1000.0
                                                   : WallClockSeconds();
   const double ahead = latest_s ? std::max(0.0, *latest_s - now_s) : 0.0;

@@ -1,8 +1,6 @@
 #ifndef EVROUTE_SERVER_CSDB_ORACLE_H_
 #define EVROUTE_SERVER_CSDB_ORACLE_H_
 
-#include <grpcpp/grpcpp.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -12,6 +10,8 @@
 #include <span>
 #include <string>
 #include <vector>
+
+#include <grpcpp/grpcpp.h>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"

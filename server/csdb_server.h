@@ -1,11 +1,11 @@
 #ifndef EVROUTE_SERVER_CSDB_SERVER_H_
 #define EVROUTE_SERVER_CSDB_SERVER_H_
 
-#include <grpcpp/grpcpp.h>
-
 #include <chrono>
 #include <memory>
 #include <string>
+
+#include <grpcpp/grpcpp.h>
 
 #include "absl/status/statusor.h"
 #include "csdb/database.h"
@@ -14,8 +14,8 @@
 namespace evr::server {
 
 struct CsdbServerOptions {
-  std::string listen = "127.0.0.1:50052";  // port 0: pick a free one (see port())
-  std::string token;                       // bearer token for write methods
+  std::string listen = "127.0.0.1:50052";   // port 0: pick a free one (see port())
+  std::string token;                        // bearer token for write methods
   std::string tls_cert_file, tls_key_file;  // both set: TLS, else plaintext
 };
 

@@ -123,18 +123,18 @@ void CsdbService::FinishWhenDurable(grpc::ServerUnaryReactor* reactor, const abs
 }
 
 // Unary handlers share one shape: admit, parse, call the core, answer.
-#define EVR_ADMIT(write)                                                \
-  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();            \
-  if (grpc::Status admitted = Admit(ctx, write); !admitted.ok()) {      \
-    reactor->Finish(admitted);                                          \
-    return reactor;                                                     \
+#define EVR_ADMIT(write)                                           \
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();       \
+  if (grpc::Status admitted = Admit(ctx, write); !admitted.ok()) { \
+    reactor->Finish(admitted);                                     \
+    return reactor;                                                \
   }
-#define EVR_ASSIGN_OR_FINISH(lhs, expr)                                 \
-  auto lhs##_or = (expr);                                               \
-  if (!lhs##_or.ok()) {                                                 \
-    reactor->Finish(ToGrpc(lhs##_or.status()));                         \
-    return reactor;                                                     \
-  }                                                                     \
+#define EVR_ASSIGN_OR_FINISH(lhs, expr)         \
+  auto lhs##_or = (expr);                       \
+  if (!lhs##_or.ok()) {                         \
+    reactor->Finish(ToGrpc(lhs##_or.status())); \
+    return reactor;                             \
+  }                                             \
   auto lhs = *std::move(lhs##_or)
 
 grpc::ServerUnaryReactor* CsdbService::GetStation(grpc::CallbackServerContext* ctx,
@@ -236,9 +236,9 @@ grpc::ServerUnaryReactor* CsdbService::AnnounceStops(grpc::CallbackServerContext
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
   EVR_ASSIGN_OR_FINISH(now, ParseNow(req->has_now(), req->now()));
   if (static_cast<size_t>(req->stops_size()) > db_->options().max_batch) {
-    reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                                 absl::StrCat(req->stops_size(), " stops in one call; at most ",
-                                              db_->options().max_batch, " are accepted")));
+    reactor->Finish(grpc::Status(
+        grpc::StatusCode::INVALID_ARGUMENT,
+        absl::StrCat(req->stops_size(), " stops in one call; at most ", db_->options().max_batch, " are accepted")));
     return reactor;
   }
   std::vector<csdb::StopSpec> stops;
@@ -246,8 +246,8 @@ grpc::ServerUnaryReactor* CsdbService::AnnounceStops(grpc::CallbackServerContext
   for (const csdbpb::PlannedStop& p : req->stops()) {
     EVR_ASSIGN_OR_FINISH(station, ParseStationName(p.station()));
     EVR_ASSIGN_OR_FINISH(arrival, Prefixed(csdb::TimeFromSeconds(p.arrival_time(), "arrival_time"), "stop", p.index()));
-    EVR_ASSIGN_OR_FINISH(duration,
-                         Prefixed(csdb::DurationFromSeconds(p.charging_duration(), "charging_duration"), "stop", p.index()));
+    EVR_ASSIGN_OR_FINISH(
+        duration, Prefixed(csdb::DurationFromSeconds(p.charging_duration(), "charging_duration"), "stop", p.index()));
     stops.push_back({p.index(), csdb::StationId(station), arrival, duration});
   }
   csdb::AnnounceResult result;
@@ -387,8 +387,8 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaitProfiles(grpc::CallbackServer
   for (int i = 0; i < req->stations_size(); ++i) {
     absl::StatusOr<uint32_t> station = ParseStationName(req->stations(i));
     if (!station.ok()) {
-      reactor->Finish(ToGrpc(absl::Status(station.status().code(),
-                                          absl::StrCat("stations[", i, "]: ", station.status().message()))));
+      reactor->Finish(ToGrpc(
+          absl::Status(station.status().code(), absl::StrCat("stations[", i, "]: ", station.status().message()))));
       return reactor;
     }
     stations.push_back(csdb::StationId(*station));
@@ -401,9 +401,9 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaitProfiles(grpc::CallbackServer
   } else if (req->window_case() == csdbpb::EstimateWaitProfilesRequest::kHorizon) {
     const double h = req->horizon();
     if (!(h >= 0) || !std::isfinite(h) || h * 1000.0 > static_cast<double>(db_->options().max_horizon)) {
-      reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                                   absl::StrCat("horizon must be 0..", csdb::ToSeconds(db_->options().max_horizon),
-                                                " s, got ", h)));
+      reactor->Finish(grpc::Status(
+          grpc::StatusCode::INVALID_ARGUMENT,
+          absl::StrCat("horizon must be 0..", csdb::ToSeconds(db_->options().max_horizon), " s, got ", h)));
       return reactor;
     }
     until = now + static_cast<DurationMs>(std::round(h * 1000.0));

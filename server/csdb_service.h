@@ -1,12 +1,12 @@
 #ifndef EVROUTE_SERVER_CSDB_SERVICE_H_
 #define EVROUTE_SERVER_CSDB_SERVICE_H_
 
-#include <grpcpp/grpcpp.h>
-
 #include <memory>
 #include <mutex>
 #include <set>
 #include <string>
+
+#include <grpcpp/grpcpp.h>
 
 #include "csdb/database.h"
 #include "proto/csdb.grpc.pb.h"
@@ -32,16 +32,15 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
                                        csdbpb::Station* resp) override;
   grpc::ServerUnaryReactor* ListStations(grpc::CallbackServerContext* ctx, const csdbpb::ListStationsRequest* req,
                                          csdbpb::ListStationsResponse* resp) override;
-  grpc::ServerUnaryReactor* CreateScenario(grpc::CallbackServerContext* ctx,
-                                           const csdbpb::CreateScenarioRequest* req, csdbpb::Scenario* resp) override;
+  grpc::ServerUnaryReactor* CreateScenario(grpc::CallbackServerContext* ctx, const csdbpb::CreateScenarioRequest* req,
+                                           csdbpb::Scenario* resp) override;
   grpc::ServerUnaryReactor* GetScenario(grpc::CallbackServerContext* ctx, const csdbpb::GetScenarioRequest* req,
                                         csdbpb::Scenario* resp) override;
   grpc::ServerUnaryReactor* ListScenarios(grpc::CallbackServerContext* ctx, const csdbpb::ListScenariosRequest* req,
                                           csdbpb::ListScenariosResponse* resp) override;
   grpc::ServerUnaryReactor* ResetScenario(grpc::CallbackServerContext* ctx, const csdbpb::ResetScenarioRequest* req,
                                           csdbpb::Scenario* resp) override;
-  grpc::ServerUnaryReactor* DeleteScenario(grpc::CallbackServerContext* ctx,
-                                           const csdbpb::DeleteScenarioRequest* req,
+  grpc::ServerUnaryReactor* DeleteScenario(grpc::CallbackServerContext* ctx, const csdbpb::DeleteScenarioRequest* req,
                                            csdbpb::DeleteScenarioResponse* resp) override;
   grpc::ServerUnaryReactor* AnnounceStops(grpc::CallbackServerContext* ctx, const csdbpb::AnnounceStopsRequest* req,
                                           csdbpb::AnnounceStopsResponse* resp) override;

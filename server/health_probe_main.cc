@@ -2,15 +2,15 @@
 // The request and the answer are two tiny messages, so they are encoded by hand on a generic stub:
 // Debian ships no generated code for health.proto, and a probe should not need the project's
 // protos to ask any gRPC server whether it is serving.
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
-
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
 
 #include "absl/strings/str_cat.h"
 #include "router/tools/flags.h"
@@ -43,7 +43,7 @@ std::string EncodeRequest(const std::string& service) {
   std::string out;
   if (service.empty()) return out;  // proto3 leaves a default string out
   out.push_back('\x0a');
-  for (uint64_t n = service.size(); ; n >>= 7) {
+  for (uint64_t n = service.size();; n >>= 7) {
     const auto low = static_cast<unsigned char>(n & 0x7f);
     if (n < 0x80) {
       out.push_back(static_cast<char>(low));
@@ -95,13 +95,16 @@ std::optional<uint64_t> DecodeStatus(const std::string& in) {
 }
 
 void AddFlags(Flags& flags, Options* o) {
-  flags.Positional("ADDR", "host:port or any gRPC target", [o](const std::string& v) {
-    if (!o->target.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat("one address only, got '", o->target, "' and '", v, "'"));
-    }
-    o->target = v;
-    return absl::OkStatus();
-  }, /*repeated=*/true);
+  flags.Positional(
+      "ADDR", "host:port or any gRPC target",
+      [o](const std::string& v) {
+        if (!o->target.empty()) {
+          return absl::InvalidArgumentError(absl::StrCat("one address only, got '", o->target, "' and '", v, "'"));
+        }
+        o->target = v;
+        return absl::OkStatus();
+      },
+      /*repeated=*/true);
   flags.String("--service", "NAME", &o->service, "the service to ask about (default \"\", the whole server)");
   flags.Value("--timeout-ms", "MS", "deadline (default 2000)", [o](const std::string& v) {
     if (!IntIn(&o->timeout_ms, 1, 3'600'000)(v).ok()) {

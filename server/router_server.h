@@ -1,15 +1,15 @@
 #ifndef EVROUTE_SERVER_ROUTER_SERVER_H_
 #define EVROUTE_SERVER_ROUTER_SERVER_H_
 
-#include <grpcpp/grpcpp.h>
-
 #include <chrono>
 #include <memory>
 #include <string>
 
+#include <grpcpp/grpcpp.h>
+
 #include "absl/status/statusor.h"
-#include "router/storage/dataset.h"
 #include "router/search/routing_data.h"
+#include "router/storage/dataset.h"
 #include "server/router_service.h"
 
 namespace evr::server {

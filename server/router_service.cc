@@ -12,10 +12,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
-#include "router/network/network_summary.h"
-#include "router/planner/planner.h"
 #include "router/export/route_geometry.h"
 #include "router/model/vehicle.h"
+#include "router/network/network_summary.h"
+#include "router/planner/planner.h"
 
 namespace evr::server {
 namespace {
@@ -30,7 +30,6 @@ grpc::Status ToGrpc(const absl::Status& s) {
   // absl and gRPC share the canonical code numbers.
   return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
 }
-
 
 std::chrono::steady_clock::time_point SteadyDeadline(std::chrono::system_clock::time_point deadline) {
   const auto left = deadline - std::chrono::system_clock::now();
@@ -56,9 +55,8 @@ absl::StatusOr<uint32_t> ParseStation(const std::string& name, uint32_t station_
     return absl::InvalidArgumentError(absl::StrCat("station name must be 'stations/{id}', got '", name, "'"));
   }
   if (index >= station_count) {
-    return absl::NotFoundError(
-        absl::StrCat("unknown station '", name, "': the data set has ", station_count, " stations (0..",
-                     station_count == 0 ? 0 : station_count - 1, ")"));
+    return absl::NotFoundError(absl::StrCat("unknown station '", name, "': the data set has ", station_count,
+                                            " stations (0..", station_count == 0 ? 0 : station_count - 1, ")"));
   }
   return index;
 }
@@ -88,8 +86,8 @@ absl::StatusOr<double> SnapLimit(double max_snap_distance_m) {
   return max_snap_distance_m == 0 ? kDefaultSnapM : max_snap_distance_m;
 }
 
-absl::StatusOr<Resolved> Resolve(const RoadNetworkView& net, const NodeSnapper& snapper,
-                                 const routerpb::Waypoint& w, double snap_m, const char* which) {
+absl::StatusOr<Resolved> Resolve(const RoadNetworkView& net, const NodeSnapper& snapper, const routerpb::Waypoint& w,
+                                 double snap_m, const char* which) {
   const auto prefixed = [which](const absl::Status& s) {
     return absl::Status(s.code(), absl::StrCat(which, ": ", s.message()));
   };
@@ -112,8 +110,8 @@ absl::StatusOr<Resolved> Resolve(const RoadNetworkView& net, const NodeSnapper& 
     }
     case routerpb::Waypoint::kNode:
       if (w.node() >= net.node_count()) {
-        return absl::NotFoundError(absl::StrCat(which, ": node ", w.node(), " is not in the network (", net.node_count(),
-                                                " nodes)"));
+        return absl::NotFoundError(
+            absl::StrCat(which, ": node ", w.node(), " is not in the network (", net.node_count(), " nodes)"));
       }
       r.node = w.node();
       break;
@@ -143,9 +141,11 @@ absl::Status FillRoute(const RoutingData& data, uint32_t source, const Cost& cos
   out->set_max_speed_kmh(level < data.level_caps.size() ? static_cast<double>(data.level_caps[level]) : 0.0);
   if (geometry.polyline()) out->set_polyline(EncodePolyline(trace->points, kPolylinePrecision));
   if (geometry.geojson()) {
-    const std::vector<std::pair<std::string, double>> props = {
-        {"length_m", trace->length_m},  {"duration_s", out->duration_s()}, {"energy_kwh", out->energy_kwh()},
-        {"speed_level", level},         {"max_speed_kmh", out->max_speed_kmh()}};
+    const std::vector<std::pair<std::string, double>> props = {{"length_m", trace->length_m},
+                                                               {"duration_s", out->duration_s()},
+                                                               {"energy_kwh", out->energy_kwh()},
+                                                               {"speed_level", level},
+                                                               {"max_speed_kmh", out->max_speed_kmh()}};
     out->set_geojson(LineStringFeature(trace->points, props));
   }
   if (geometry.nodes()) {
@@ -159,13 +159,20 @@ absl::Status FillRoute(const RoutingData& data, uint32_t source, const Cost& cos
 absl::StatusOr<Strategy> ToStrategy(routerpb::Strategy s) {
   switch (s) {
     case routerpb::STRATEGY_UNSPECIFIED:
-    case routerpb::STRATEGY_ADAPTIVE: return Strategy::kAdaptive;
-    case routerpb::STRATEGY_MIN_CHARGE: return Strategy::kMinCharge;
-    case routerpb::STRATEGY_CHARGE_80: return Strategy::kCharge80;
-    case routerpb::STRATEGY_FULL_CHARGE: return Strategy::kFullCharge;
-    case routerpb::STRATEGY_FASTEST: return Strategy::kFastest;
-    case routerpb::STRATEGY_ECONOMIC: return Strategy::kEconomic;
-    default: return absl::InvalidArgumentError(absl::StrCat("unknown strategy ", static_cast<int>(s)));
+    case routerpb::STRATEGY_ADAPTIVE:
+      return Strategy::kAdaptive;
+    case routerpb::STRATEGY_MIN_CHARGE:
+      return Strategy::kMinCharge;
+    case routerpb::STRATEGY_CHARGE_80:
+      return Strategy::kCharge80;
+    case routerpb::STRATEGY_FULL_CHARGE:
+      return Strategy::kFullCharge;
+    case routerpb::STRATEGY_FASTEST:
+      return Strategy::kFastest;
+    case routerpb::STRATEGY_ECONOMIC:
+      return Strategy::kEconomic;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("unknown strategy ", static_cast<int>(s)));
   }
 }
 
@@ -188,8 +195,12 @@ absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v) {
   if (v.has_max_charge_kw()) car.max_charge_kw = v.max_charge_kw();
   switch (v.protocol()) {
     case routerpb::CHARGING_PROTOCOL_UNSPECIFIED:
-    case routerpb::CHARGING_PROTOCOL_CP_CV: car.protocol = ChargingProtocol::kCpCv; break;
-    case routerpb::CHARGING_PROTOCOL_CC_CV: car.protocol = ChargingProtocol::kCcCv; break;
+    case routerpb::CHARGING_PROTOCOL_CP_CV:
+      car.protocol = ChargingProtocol::kCpCv;
+      break;
+    case routerpb::CHARGING_PROTOCOL_CC_CV:
+      car.protocol = ChargingProtocol::kCcCv;
+      break;
     default:
       return absl::InvalidArgumentError(absl::StrCat("unknown vehicle.protocol ", static_cast<int>(v.protocol())));
   }
@@ -264,8 +275,7 @@ absl::Status FillLegs(const RoutingData& data, const Plan& plan, const routerpb:
                       double* length_m, double* energy_kwh, routerpb::PlanChargingRouteResponse* resp) {
   for (const PlanLeg& leg : plan.legs) {
     routerpb::Leg* out = resp->add_legs();
-    if (absl::Status s =
-            FillRoute(data, leg.from_node, leg.cost, leg.level, leg.steps, geometry, out->mutable_route());
+    if (absl::Status s = FillRoute(data, leg.from_node, leg.cost, leg.level, leg.steps, geometry, out->mutable_route());
         !s.ok()) {
       return s;
     }
@@ -547,9 +557,8 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
 
 // On a worker: the plan (again on zero waits if the CSDB failed and the request allows that),
 // then the answer.
-void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingRouteRequest& req,
-                            PlanRequest& plan_req, csdb::v1::Csdb::Stub* stub,
-                            const CsdbOracle::Options& oracle_options, bool fallback,
+void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingRouteRequest& req, PlanRequest& plan_req,
+                            csdb::v1::Csdb::Stub* stub, const CsdbOracle::Options& oracle_options, bool fallback,
                             routerpb::PlanChargingRouteResponse* resp) {
   CallInterrupt& interrupt = call->interrupt();
   const auto stop = [&](const absl::Status& s) {
@@ -567,8 +576,7 @@ void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingR
     if (!fallback) interrupt.set_oracle(&*oracle);
   }
   const ZeroOracle zero;
-  absl::StatusOr<Plan> plan =
-      w.planner.PlanTrip(plan_req, oracle ? static_cast<const WaitingOracle&>(*oracle) : zero);
+  absl::StatusOr<Plan> plan = w.planner.PlanTrip(plan_req, oracle ? static_cast<const WaitingOracle&>(*oracle) : zero);
   interrupt.set_oracle(nullptr);
   if (absl::Status s = interrupt.CheckCall(); !s.ok()) return stop(s);
   if (oracle && !oracle->failed().ok()) {

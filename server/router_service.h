@@ -1,8 +1,6 @@
 #ifndef EVROUTE_SERVER_ROUTER_SERVICE_H_
 #define EVROUTE_SERVER_ROUTER_SERVICE_H_
 
-#include <grpcpp/grpcpp.h>
-
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -15,13 +13,15 @@
 #include <thread>
 #include <vector>
 
+#include <grpcpp/grpcpp.h>
+
 #include "absl/status/status.h"
 #include "proto/router.grpc.pb.h"
-#include "router/storage/dataset.h"
 #include "router/network/node_snap.h"
 #include "router/planner/planner.h"
-#include "router/search/routing_data.h"
 #include "router/planner/station_distances.h"
+#include "router/search/routing_data.h"
+#include "router/storage/dataset.h"
 #include "server/csdb_oracle.h"
 
 namespace evr::server {
@@ -60,8 +60,7 @@ class RouterService final : public routerpb::Router::CallbackService {
   grpc::ServerUnaryReactor* PlanChargingRoute(grpc::CallbackServerContext* ctx,
                                               const routerpb::PlanChargingRouteRequest* req,
                                               routerpb::PlanChargingRouteResponse* resp) override;
-  grpc::ServerUnaryReactor* GetDatasetInfo(grpc::CallbackServerContext* ctx,
-                                           const routerpb::GetDatasetInfoRequest* req,
+  grpc::ServerUnaryReactor* GetDatasetInfo(grpc::CallbackServerContext* ctx, const routerpb::GetDatasetInfoRequest* req,
                                            routerpb::DatasetInfo* resp) override;
 
  private:
@@ -85,7 +84,7 @@ class RouterService final : public routerpb::Router::CallbackService {
   Options options_;
   NodeSnapper snapper_;
   std::shared_ptr<const StationDistances> distances_;  // shared by every worker's Planner
-  routerpb::DatasetInfo info_;  // without the station list
+  routerpb::DatasetInfo info_;                         // without the station list
   google::protobuf::RepeatedPtrField<routerpb::StationInfo> station_list_;
   CsdbChannels csdb_;
   std::atomic<uint64_t> interrupted_{0};

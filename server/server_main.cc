@@ -1,9 +1,9 @@
 #include "server/server_main.h"
 
-#include <pthread.h>
-
 #include <cstdint>
 #include <cstdio>
+
+#include <pthread.h>
 
 #include "absl/strings/str_cat.h"
 #include "spdlog/spdlog.h"

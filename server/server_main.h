@@ -3,11 +3,11 @@
 
 // What the two server mains (router-server, csdb-server) share: the listen / port-file / drain /
 // log-level flags, and serving until SIGTERM or SIGINT.
-#include <signal.h>
-
 #include <chrono>
 #include <functional>
 #include <string>
+
+#include <signal.h>
 
 #include "router/tools/flags.h"
 

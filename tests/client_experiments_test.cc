@@ -1,11 +1,7 @@
 // evr-experiments' library: config parsing, grid expansion, the process runner (with a fake
 // evr-fleet shell script), aggregation over seeds and the report with its five figures, all on
 // synthetic run directories whose right numbers are known by hand.
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +10,10 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <catch2/catch.hpp>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "client/experiments_config.h"
 #include "client/experiments_figures.h"
@@ -254,17 +254,21 @@ namespace {
 // refuses a --statistics file that does not exist yet (so ordering mistakes fail the run), and
 // fails for seed 2 at 50 %.
 void WriteFakeFleet(const fs::path& path, const fs::path& calls) {
-  Spit(path, "#!/bin/sh\nout=; stats=; pen=; seed=; strategy=\n"
-             "while [ $# -gt 0 ]; do case $1 in --out) out=$2; shift;; --statistics) stats=$2; shift;;\n"
-             "  --penetration) pen=$2; shift;; --seed) seed=$2; shift;; --strategy) strategy=$2; shift;; esac; shift; done\n"
-             "echo \"$(basename \"$out\")\" >> '" + calls.string() + "'\n"
-             "if [ -n \"$stats\" ] && [ ! -f \"$stats\" ]; then echo \"no $stats\" >&2; exit 4; fi\n"
-             "if [ \"$pen\" = 0.5 ] && [ \"$seed\" = 2 ]; then echo boom >&2; exit 1; fi\n"
-             "mkdir -p \"$out\"\n"
-             "echo 'station,weekday,hour,utilization' > \"$out/statistics.csv\"\n"
-             "st=false; [ -n \"$stats\" ] && st=true\n"
-             "echo \"{\\\"penetration\\\":$pen,\\\"seed\\\":$seed,\\\"strategy\\\":\\\"$strategy\\\",\\\"statistics\\\":$st,"
-             "\\\"vehicles\\\":4,\\\"mean_waiting_s\\\":60}\" > \"$out/summary.json\"\n");
+  Spit(path,
+       "#!/bin/sh\nout=; stats=; pen=; seed=; strategy=\n"
+       "while [ $# -gt 0 ]; do case $1 in --out) out=$2; shift;; --statistics) stats=$2; shift;;\n"
+       "  --penetration) pen=$2; shift;; --seed) seed=$2; shift;; --strategy) strategy=$2; shift;; esac; shift; done\n"
+       "echo \"$(basename \"$out\")\" >> '" +
+           calls.string() +
+           "'\n"
+           "if [ -n \"$stats\" ] && [ ! -f \"$stats\" ]; then echo \"no $stats\" >&2; exit 4; fi\n"
+           "if [ \"$pen\" = 0.5 ] && [ \"$seed\" = 2 ]; then echo boom >&2; exit 1; fi\n"
+           "mkdir -p \"$out\"\n"
+           "echo 'station,weekday,hour,utilization' > \"$out/statistics.csv\"\n"
+           "st=false; [ -n \"$stats\" ] && st=true\n"
+           "echo "
+           "\"{\\\"penetration\\\":$pen,\\\"seed\\\":$seed,\\\"strategy\\\":\\\"$strategy\\\",\\\"statistics\\\":$st,"
+           "\\\"vehicles\\\":4,\\\"mean_waiting_s\\\":60}\" > \"$out/summary.json\"\n");
   fs::permissions(path, fs::perms::owner_all);
 }
 
@@ -477,8 +481,8 @@ TEST_CASE("report: all five figures and the tables, next to the paper's numbers"
 
   const std::string md = Slurp(tmp.path / "report.md");
   for (int n = 1; n <= 5; ++n) CHECK(md.find("## Figure " + std::to_string(n)) != std::string::npos);
-  if (have_gnuplot) CHECK(md.find("![Average waiting time per vehicle by CSDB level](fig1_waiting_by_level.svg)") !=
-                          std::string::npos);
+  if (have_gnuplot)
+    CHECK(md.find("![Average waiting time per vehicle by CSDB level](fig1_waiting_by_level.svg)") != std::string::npos);
   CHECK(md.find("| 6:03 h |") != std::string::npos);  // the paper's number
   // Ours at 0 %: waiting_all = 21000 + 15 s on average = 5:50 h.
   CHECK(md.find("| average waiting time per vehicle, 0 % penetration | 6:03 h | 5:50 h (2 seeds) |") !=

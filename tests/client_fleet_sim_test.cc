@@ -1,10 +1,11 @@
 // The fleet simulation core against fakes on a line world whose right answers are known by hand:
 // node n lies at km n, cars drive 100 km/h (36 s/km) and use 0.2 kWh/km.
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <set>
+
+#include <catch2/catch.hpp>
 
 #include "client/fleet_sim.h"
 #include "client/fleet_trips.h"
@@ -225,7 +226,7 @@ TEST_CASE("fleet: FCFS with two points and three cars, charging times from the m
     }
   }
   CHECK(saw_queue);
-  CHECK(csdb.announces == 0);  // level 0 announces nothing
+  CHECK(csdb.announces == 0);                   // level 0 announces nothing
   CHECK(result->stations[0][9].sessions == 3);  // all arrived between 09:00 and 10:00
 }
 
@@ -335,8 +336,8 @@ TEST_CASE("fleet: level 3 re-plans from the next node when a Watch event arrives
   });
   auto run = [&](int level_a, FakeCsdb* csdb) {
     // Vehicle 1 (level 1, starting at km 50 ten minutes later) announces a stop at S0.
-    return RunFleet({Trip(0, level_a, 30, 0, 200, kT0), Trip(1, 1, 30, 50, 200, kT0 + 600)}, stations, &router,
-                    csdb, {});
+    return RunFleet({Trip(0, level_a, 30, 0, 200, kT0), Trip(1, 1, 30, 50, 200, kT0 + 600)}, stations, &router, csdb,
+                    {});
   };
   SECTION("level 3") {
     FakeCsdb csdb;

@@ -1,8 +1,9 @@
 // csdb-call, the command-line client the README's examples use, against a loopback server.
 #ifdef EVR_CSDB_SERVICE
-#include <catch2/catch.hpp>
 #include <cstdio>
 #include <string>
+
+#include <catch2/catch.hpp>
 #include <sys/wait.h>
 
 #include "server/csdb_server.h"
@@ -16,8 +17,8 @@ struct Result {
 };
 
 Result Call(int port, const std::string& args) {
-  const std::string cmd = std::string(EVR_CSDB_CALL_BINARY) + " --timeout-s 5 --target 127.0.0.1:" +
-                          std::to_string(port) + " " + args + " 2>&1";
+  const std::string cmd = std::string(EVR_CSDB_CALL_BINARY) +
+                          " --timeout-s 5 --target 127.0.0.1:" + std::to_string(port) + " " + args + " 2>&1";
   std::FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::string out;
@@ -44,7 +45,8 @@ TEST_CASE("csdb-call: the README example round trip", "[grpc][cli]") {
   r = Call(port, "--token tok AnnounceStops " + announce);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.find(R"("stored":1)") != std::string::npos);
-  r = Call(port, R"(EstimateWaits '{"now":1700000000,"queries":[{"station":"stations/1","arrival_time":1700001200}]}')");
+  r = Call(port,
+           R"(EstimateWaits '{"now":1700000000,"queries":[{"station":"stations/1","arrival_time":1700001200}]}')");
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.find(R"("wait":1200)") != std::string::npos);
   r = Call(port, R"(EstimateWaits '{"queries":[{"station":"stations/7","arrival_time":1700001200}]}')");

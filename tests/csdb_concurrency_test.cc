@@ -1,9 +1,10 @@
 // Readers and writers on one scenario at once (run it under -DEVR_SANITIZE=thread as well): the
 // shared-lock fast path, the upgrade for expiry and statistical stops, and the store queue.
-#include <catch2/catch.hpp>
 #include <atomic>
 #include <random>
 #include <thread>
+
+#include <catch2/catch.hpp>
 
 #include "csdb/database.h"
 
@@ -34,7 +35,8 @@ TEST_CASE("Concurrency: estimates during announces, reports and a moving clock",
       std::vector<Estimate> out;
       while (!stop) {
         const TimeMs n = now;
-        for (auto& e : q) e = {StationId(static_cast<uint32_t>(rng() % 20)), n + static_cast<TimeMs>(rng() % (10 * kMsPerHour))};
+        for (auto& e : q)
+          e = {StationId(static_cast<uint32_t>(rng() % 20)), n + static_cast<TimeMs>(rng() % (10 * kMsPerHour))};
         if (!db.EstimateWaits(kDefaultScenario, q, rng() % 2 == 0, n, &out).ok()) ++failures;
         for (const Estimate& e : out) {
           if (e.start < e.arrival || e.wait < 0) ++failures;
@@ -47,10 +49,12 @@ TEST_CASE("Concurrency: estimates during announces, reports and a moving clock",
     std::mt19937_64 rng(99);
     for (int i = 0; i < 3000; ++i) {
       const TimeMs n = now += static_cast<TimeMs>(rng() % 2000);
-      const std::vector<StopSpec> plan = {{static_cast<uint32_t>(rng() % 3), StationId(static_cast<uint32_t>(rng() % 20)),
+      const std::vector<StopSpec> plan = {{static_cast<uint32_t>(rng() % 3),
+                                           StationId(static_cast<uint32_t>(rng() % 20)),
                                            n + 1 + static_cast<TimeMs>(rng() % (6 * kMsPerHour)), 20 * kMsPerMinute}};
       AnnounceResult r;
-      if (!db.AnnounceStops(kDefaultScenario, "v" + std::to_string(rng() % 50), "t", plan, false, n, &r).ok()) ++failures;
+      if (!db.AnnounceStops(kDefaultScenario, "v" + std::to_string(rng() % 50), "t", plan, false, n, &r).ok())
+        ++failures;
       const std::vector<PointUpdate> u = {{static_cast<uint32_t>(rng() % 2), PointStatus::kCharging, n + 600'000}};
       if (!db.ReportStatus(kDefaultScenario, static_cast<uint32_t>(rng() % 20), u, n).ok()) ++failures;
     }

@@ -1,8 +1,9 @@
-#include "csdb/database.h"
-#include "tests/csdb_test_util.h"
+#include <random>
 
 #include <catch2/catch.hpp>
-#include <random>
+
+#include "csdb/database.h"
+#include "tests/csdb_test_util.h"
 
 namespace evr::csdb {
 namespace {
@@ -23,7 +24,8 @@ Estimate One(Database& db, uint32_t station, TimeMs arrival, bool stats = false,
 TEST_CASE("Database: announcing is idempotent by (vehicle, trip, index); replace and cancel", "[csdb]") {
   Database db(Stations({1, 2}), nullptr, FixedClock());
   REQUIRE(db.Restore().ok());
-  const std::vector<StopSpec> plan = {{0, StationId(0), kT0 + Min(10), Min(30)}, {1, StationId(1), kT0 + Min(90), Min(20)}};
+  const std::vector<StopSpec> plan = {{0, StationId(0), kT0 + Min(10), Min(30)},
+                                      {1, StationId(1), kT0 + Min(90), Min(20)}};
   AnnounceResult r1, r2;
   REQUIRE(db.AnnounceStops(kDefaultScenario, "car1", "trip1", plan, false, std::nullopt, &r1).ok());
   CHECK(r1.stored == 2);
@@ -57,7 +59,8 @@ TEST_CASE("Database: announcing is idempotent by (vehicle, trip, index); replace
 TEST_CASE("Database: stops in the past expire and are not stored", "[csdb]") {
   Database db(Stations({1}), nullptr, FixedClock());
   REQUIRE(db.Restore().ok());
-  const std::vector<StopSpec> plan = {{0, StationId(0), kT0 + Min(10), Min(30)}, {1, StationId(0), kT0 - Min(1), Min(30)}};
+  const std::vector<StopSpec> plan = {{0, StationId(0), kT0 + Min(10), Min(30)},
+                                      {1, StationId(0), kT0 - Min(1), Min(30)}};
   AnnounceResult r;
   REQUIRE(db.AnnounceStops(kDefaultScenario, "car1", "t", plan, false, std::nullopt, &r).ok());
   CHECK(r.stored == 1);
@@ -71,7 +74,8 @@ TEST_CASE("Database: stops in the past expire and are not stored", "[csdb]") {
 TEST_CASE("Database: live status in OCPI terms", "[csdb]") {
   Database db(Stations({2}), nullptr, FixedClock());
   REQUIRE(db.Restore().ok());
-  std::vector<PointUpdate> updates = {{0, PointStatus::kCharging, kT0 + Min(20)}, {1, PointStatus::kCharging, std::nullopt}};
+  std::vector<PointUpdate> updates = {{0, PointStatus::kCharging, kT0 + Min(20)},
+                                      {1, PointStatus::kCharging, std::nullopt}};
   REQUIRE(db.ReportStatus(kDefaultScenario, 0, updates, std::nullopt).ok());
   // Point 1 has no known end: assumed 30 minutes; point 0 ends at +20.
   CHECK(One(db, 0, kT0 + Min(5)).wait == Min(15));
@@ -103,12 +107,14 @@ TEST_CASE("Database: bad requests get clear errors", "[csdb]") {
   plan = {{0, StationId(0), kT0 + Min(1), Min(30)}, {0, StationId(0), kT0 + Min(2), Min(30)}};
   CHECK(db.AnnounceStops(kDefaultScenario, "car", "t", plan, false, std::nullopt, &r).status().code() ==
         absl::StatusCode::kInvalidArgument);
-  CHECK(db.AnnounceStops("nope", "car", "t", {}, false, std::nullopt, &r).status().code() == absl::StatusCode::kNotFound);
+  CHECK(db.AnnounceStops("nope", "car", "t", {}, false, std::nullopt, &r).status().code() ==
+        absl::StatusCode::kNotFound);
   CHECK(db.AnnounceStops("Bad Name", "car", "t", {}, false, std::nullopt, &r).status().code() ==
         absl::StatusCode::kInvalidArgument);
   std::vector<EstimateQuery> many(10'001, EstimateQuery{StationId(0), kT0});
   std::vector<Estimate> out;
-  CHECK(db.EstimateWaits(kDefaultScenario, many, false, std::nullopt, &out).code() == absl::StatusCode::kInvalidArgument);
+  CHECK(db.EstimateWaits(kDefaultScenario, many, false, std::nullopt, &out).code() ==
+        absl::StatusCode::kInvalidArgument);
   const std::vector<PointUpdate> bad_point = {{3, PointStatus::kCharging, std::nullopt}};
   CHECK(db.ReportStatus(kDefaultScenario, 0, bad_point, std::nullopt).status().code() ==
         absl::StatusCode::kInvalidArgument);
@@ -176,8 +182,9 @@ TEST_CASE("Database: statistics learned from the live feed, exported and importe
   CHECK_FALSE(ParseStatisticsCsv("station,weekday,hour,utilization\n0,*,24,0.5\n").ok());
   CHECK_FALSE(ParseStatisticsCsv("station,weekday,hour,utilization\n0,*,3,1.5\n").ok());
   size_t n = 0;
-  CHECK(db.ImportStatistics("copy", "station,weekday,hour,utilization\n9,*,3,0.5\n", std::nullopt, &n).status().code() ==
-        absl::StatusCode::kInvalidArgument);
+  CHECK(
+      db.ImportStatistics("copy", "station,weekday,hour,utilization\n9,*,3,0.5\n", std::nullopt, &n).status().code() ==
+      absl::StatusCode::kInvalidArgument);
 }
 
 // Through the whole Database (lazy statistical stops, expiry, live status): estimates equal the
@@ -236,12 +243,12 @@ TEST_CASE("Database: estimates equal a naive re-simulation on random scenarios",
       }
       // Orders: announcement order is not visible here, so compare only when arrivals are unique.
       std::sort(stops.begin(), stops.end(), [](auto& a, auto& b) { return a.arrival < b.arrival; });
-      bool unique = std::adjacent_find(stops.begin(), stops.end(), [](auto& a, auto& b) {
-                      return a.arrival == b.arrival;
-                    }) == stops.end();
+      bool unique = std::adjacent_find(stops.begin(), stops.end(),
+                                       [](auto& a, auto& b) { return a.arrival == b.arrival; }) == stops.end();
       for (size_t i = 0; i < stops.size(); ++i) stops[i].order = i + 1;
       if (stats) {
-        for (const auto& st : StatisticStops(buckets[qs], false, points[qs], FloorHour(now), FloorHour(t) + kMsPerHour)) {
+        for (const auto& st :
+             StatisticStops(buckets[qs], false, points[qs], FloorHour(now), FloorHour(t) + kMsPerHour)) {
           stops.push_back(st);
         }
       }
@@ -305,8 +312,11 @@ TEST_CASE("Database: wait profiles evaluate to what EstimateWaits answers", "[cs
     }
     const bool stats = uniform(0, 2) != 0;
     const int64_t w = uniform(0, 4);
-    const TimeMs until = now + (w == 0 ? 0 : w == 1 ? uniform(1, kMsPerHour) : w == 2 ? 48 * kMsPerHour
-                                : w == 3 ? uniform(1, 7 * kMsPerDay) : 7 * kMsPerDay);
+    const TimeMs until = now + (w == 0   ? 0
+                                : w == 1 ? uniform(1, kMsPerHour)
+                                : w == 2 ? 48 * kMsPerHour
+                                : w == 3 ? uniform(1, 7 * kMsPerDay)
+                                         : 7 * kMsPerDay);
     std::vector<WaitProfile> all;
     REQUIRE(db.EstimateWaitProfiles(scenario, {}, stats, now, until, &all).ok());
     REQUIRE(all.size() == n);
@@ -350,8 +360,7 @@ TEST_CASE("Database: wait profiles evaluate to what EstimateWaits answers", "[cs
         const bool in_service = start < kNever;
         if (in_service != want[i].in_service || (in_service && start != want[i].start)) {
           FAIL("step " << step << " station " << st << " stats " << stats << " t-now " << queries[i].arrival - now
-                       << " until-now " << until - now << ": profile " << start << ", EstimateWaits "
-                       << want[i].start);
+                       << " until-now " << until - now << ": profile " << start << ", EstimateWaits " << want[i].start);
         }
         ++checked;
         if (!in_service) ++out_of_service;
@@ -405,8 +414,8 @@ TEST_CASE("Database: a watcher hears of changes beyond its threshold only", "[cs
   AnnounceResult r;
   REQUIRE(db.AnnounceStops(kDefaultScenario, "me", "t", mine, false, std::nullopt, &r).ok());
   std::vector<WaitChange> heard;
-  auto handle = db.Watch(kDefaultScenario, "me", Min(5), false, std::nullopt,
-                         [&](const WaitChange& c) { heard.push_back(c); });
+  auto handle =
+      db.Watch(kDefaultScenario, "me", Min(5), false, std::nullopt, [&](const WaitChange& c) { heard.push_back(c); });
   REQUIRE(handle.ok());
   REQUIRE(heard.size() == 1);  // the current estimate first
   CHECK(heard[0].estimate.wait == 0);
@@ -449,7 +458,8 @@ TEST_CASE("Database: watched stops that expire during a change are dropped, late
   AnnounceResult r;
   REQUIRE(db.AnnounceStops(kDefaultScenario, "me", "t", mine, false, std::nullopt, &r).ok());
   std::vector<WaitChange> heard;
-  auto handle = db.Watch(kDefaultScenario, "me", 0, false, std::nullopt, [&](const WaitChange& c) { heard.push_back(c); });
+  auto handle =
+      db.Watch(kDefaultScenario, "me", 0, false, std::nullopt, [&](const WaitChange& c) { heard.push_back(c); });
   REQUIRE(handle.ok());
   CHECK(heard.size() == 3);
   heard.clear();

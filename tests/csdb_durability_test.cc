@@ -1,19 +1,19 @@
 // Durability: csdb-server is killed with SIGKILL while clients write; after a restart every
 // acknowledged write is there and the estimates are the same.
 #ifdef EVR_CSDB_SERVICE
-#include <grpcpp/grpcpp.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <atomic>
-#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <thread>
+
+#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <grpcpp/grpcpp.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "csdb/database.h"
 #include "proto/csdb.grpc.pb.h"
@@ -40,7 +40,8 @@ struct Paths {
     fs::create_directories(dir);
     std::ofstream csv(stations);
     csv << "id,name,lat,lon,points,kw\n";
-    for (uint32_t i = 0; i < kStations; ++i) csv << "s" << i << ",Station " << i << ",49." << i << ",8.5," << kPoints << ",150\n";
+    for (uint32_t i = 0; i < kStations; ++i)
+      csv << "s" << i << ",Station " << i << ",49." << i << ",8.5," << kPoints << ",150\n";
   }
   ~Paths() { fs::remove_all(dir); }
 };
@@ -49,8 +50,9 @@ class ServerProcess {
  public:
   explicit ServerProcess(const Paths& paths) {
     const std::string port_file = (paths.dir / ("port" + std::to_string(++starts_))).string();
-    std::vector<std::string> args = {EVR_CSDB_SERVER_BINARY, "--listen", "127.0.0.1:0", "--store", paths.store,
-                                     "--stations", paths.stations, "--port-file", port_file, "--drain-s", "1"};
+    std::vector<std::string> args = {
+        EVR_CSDB_SERVER_BINARY, "--listen",    "127.0.0.1:0", "--store",   paths.store, "--stations",
+        paths.stations,         "--port-file", port_file,     "--drain-s", "1"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -190,20 +192,27 @@ TEST_CASE("Durability: SIGKILL during writes loses no acknowledged write", "[dur
         csdbpb::ListVehicleStopsResponse resp;
         REQUIRE(server.stub().ListVehicleStops(Ctx().get(), req, &resp).ok());
         if (resp.stops_size() == 0) continue;
-        const std::vector<csdb::StopSpec> spec = {{0, csdb::StationId(w.station), static_cast<csdb::TimeMs>(w.arrival * 1000),
+        const std::vector<csdb::StopSpec> spec = {{0, csdb::StationId(w.station),
+                                                   static_cast<csdb::TimeMs>(w.arrival * 1000),
                                                    static_cast<csdb::DurationMs>(w.duration * 1000)}};
         csdb::AnnounceResult r;
-        REQUIRE(reference.AnnounceStops(csdb::kDefaultScenario, w.vehicle, "t", spec, false,
-                                        static_cast<csdb::TimeMs>(kNow * 1000), &r).ok());
+        REQUIRE(reference
+                    .AnnounceStops(csdb::kDefaultScenario, w.vehicle, "t", spec, false,
+                                   static_cast<csdb::TimeMs>(kNow * 1000), &r)
+                    .ok());
       }
     }
     first = Estimates(server.stub());
     std::vector<csdb::EstimateQuery> queries;
     for (uint32_t s = 0; s < kStations; ++s) {
-      for (double t = kNow; t < kNow + 3 * 3600; t += 97) queries.push_back({csdb::StationId(s), static_cast<csdb::TimeMs>(t * 1000)});
+      for (double t = kNow; t < kNow + 3 * 3600; t += 97)
+        queries.push_back({csdb::StationId(s), static_cast<csdb::TimeMs>(t * 1000)});
     }
     std::vector<csdb::Estimate> expected;
-    REQUIRE(reference.EstimateWaits(csdb::kDefaultScenario, queries, false, static_cast<csdb::TimeMs>(kNow * 1000), &expected).ok());
+    REQUIRE(
+        reference
+            .EstimateWaits(csdb::kDefaultScenario, queries, false, static_cast<csdb::TimeMs>(kNow * 1000), &expected)
+            .ok());
     REQUIRE(expected.size() == first.size());
     int differ = 0, waits = 0;
     for (size_t i = 0; i < first.size(); ++i) {

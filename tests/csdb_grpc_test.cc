@@ -1,14 +1,14 @@
 // The CSDB over gRPC on loopback: every method, the error statuses, health and reflection.
 #ifdef EVR_CSDB_SERVICE
-#include <google/protobuf/unknown_field_set.h>
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
-
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <thread>
+
+#include <catch2/catch.hpp>
+#include <google/protobuf/unknown_field_set.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
 
 #include "proto/csdb.grpc.pb.h"
 #include "server/csdb_server.h"
@@ -237,7 +237,8 @@ TEST_CASE("gRPC: bad requests get the right status and a message", "[grpc]") {
     auto* p = req.add_charge_points();
     p->set_status("BUSY");
     csdbpb::ReportStatusResponse resp;
-    CHECK(f.stub->ReportStatus(Fixture::Ctx(true).get(), req, &resp).error_code() == grpc::StatusCode::INVALID_ARGUMENT);
+    CHECK(f.stub->ReportStatus(Fixture::Ctx(true).get(), req, &resp).error_code() ==
+          grpc::StatusCode::INVALID_ARGUMENT);
   }
   {  // token
     csdbpb::CreateScenarioRequest req;
@@ -293,8 +294,8 @@ TEST_CASE("gRPC: EstimateWaitProfiles, evaluated as documented, equal EstimateWa
   for (int v = 0; v < 40; ++v) {
     const double a = kNow + std::floor(ahead(rng)) + (v % 3) * 0.25;
     arrivals.push_back(a);
-    REQUIRE(f.Announce("", "car" + std::to_string(v), a, 600 + 60 * (v % 7), &r,
-                       "stations/" + std::to_string(v % 2)).ok());
+    REQUIRE(
+        f.Announce("", "car" + std::to_string(v), a, 600 + 60 * (v % 7), &r, "stations/" + std::to_string(v % 2)).ok());
   }
   {  // station 2 out of service
     csdbpb::ReportStatusRequest req;
@@ -543,8 +544,8 @@ TEST_CASE("gRPC: health and server reflection are on", "[grpc]") {
   // grpc.health.v1.HealthCheckRequest{service = "evr.csdb.v1.Csdb"}: field 1, length-delimited.
   const std::string service = "evr.csdb.v1.Csdb";
   std::string response;
-  REQUIRE(f.RawUnary("/grpc.health.v1.Health/Check", std::string("\x0a", 1) + char(service.size()) + service,
-                     &response).ok());
+  REQUIRE(f.RawUnary("/grpc.health.v1.Health/Check", std::string("\x0a", 1) + char(service.size()) + service, &response)
+              .ok());
   CHECK(response == std::string("\x08\x01", 2));  // status = SERVING
   response.clear();
   CHECK(f.RawUnary("/grpc.health.v1.Health/Check", std::string("\x0a\x03xyz", 5), &response).error_code() ==

@@ -1,12 +1,12 @@
-#include "csdb/sqlite_store.h"
-
-#include <catch2/catch.hpp>
 #include <filesystem>
 #include <random>
 #include <thread>
+
+#include <catch2/catch.hpp>
 #include <unistd.h>
 
 #include "csdb/database.h"
+#include "csdb/sqlite_store.h"
 
 namespace evr::csdb {
 namespace {

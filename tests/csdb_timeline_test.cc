@@ -1,9 +1,9 @@
-#include "csdb/timeline.h"
-
-#include <catch2/catch.hpp>
 #include <random>
 
+#include <catch2/catch.hpp>
+
 #include "csdb/statistics.h"
+#include "csdb/timeline.h"
 
 namespace evr::csdb {
 namespace {
@@ -142,8 +142,8 @@ TEST_CASE("Timeline: incremental updates equal a naive re-simulation on random i
         const TimeMs expected = ReferenceStartTime(free_at, stops, now, at);
         const TimeMs got = t.StartTime(at);
         if (got != expected) {
-          FAIL("round " << round << " op " << op << " points " << points << " query " << at << ": timeline "
-                        << got << ", reference " << expected);
+          FAIL("round " << round << " op " << op << " points " << points << " query " << at << ": timeline " << got
+                        << ", reference " << expected);
         }
         ++checked;
       }
@@ -193,8 +193,8 @@ TEST_CASE("Timeline: a wait profile evaluates to StartTime at every time up to i
       if (x < 0 || x > until) continue;
       const TimeMs want = t.StartTime(x);
       if (p.StartTime(x) != want) {
-        FAIL("round " << round << " points " << points << " t " << x << ": profile " << p.StartTime(x)
-                      << ", timeline " << want);
+        FAIL("round " << round << " points " << points << " t " << x << ": profile " << p.StartTime(x) << ", timeline "
+                      << want);
       }
       ++checked;
       if (want < kNever && want > x) ++waits;

@@ -1,17 +1,17 @@
 // The CSDB over TLS on loopback, with a self-signed certificate made by openssl at test time:
 // the path csdb-server takes for --tls-cert/--tls-key (CsdbServer::Start with both files).
 #ifdef EVR_CSDB_SERVICE
-#include <grpcpp/grpcpp.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <catch2/catch.hpp>
+#include <grpcpp/grpcpp.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "proto/csdb.grpc.pb.h"
 #include "server/csdb_server.h"

@@ -1,8 +1,9 @@
 // Watch (the paper's route update level 3) in the core: every write that can move an estimate
 // tells the watchers whose stops moved by more than their threshold, and no one else.
-#include <catch2/catch.hpp>
 #include <map>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "csdb/database.h"
 #include "tests/csdb_test_util.h"
@@ -173,9 +174,8 @@ TEST_CASE("Watch: random writes never leave a watcher more than its threshold of
       std::map<StopKey, DurationMs> told;
       bool bad_message = false;
     };
-    std::vector<Watched> watchers = {{"v0", Min(3), false, {}, false},
-                                     {"v1", 0, false, {}, false},
-                                     {"v2", Min(10), true, {}, false}};
+    std::vector<Watched> watchers = {
+        {"v0", Min(3), false, {}, false}, {"v1", 0, false, {}, false}, {"v2", Min(10), true, {}, false}};
     std::vector<Database::WatchHandle> handles;
     for (Watched& w : watchers) {
       auto h = db.Watch(kDefaultScenario, w.vehicle, w.threshold, w.stats, std::nullopt, [&w](const WaitChange& c) {
@@ -197,8 +197,8 @@ TEST_CASE("Watch: random writes never leave a watcher more than its threshold of
       if (op <= 4) {
         std::vector<StopSpec> stops;
         for (uint32_t i = 0; i < static_cast<uint32_t>(uniform(1, 3)); ++i) {
-          stops.push_back({i, StationId(static_cast<uint32_t>(uniform(0, 2))), kT0 + Min(static_cast<double>(uniform(1, 240))),
-                           Min(static_cast<double>(uniform(5, 60)))});
+          stops.push_back({i, StationId(static_cast<uint32_t>(uniform(0, 2))),
+                           kT0 + Min(static_cast<double>(uniform(1, 240))), Min(static_cast<double>(uniform(5, 60)))});
         }
         AnnounceResult r;
         REQUIRE(db.AnnounceStops(kDefaultScenario, vehicle, trip, stops, op == 4, std::nullopt, &r).ok());
@@ -210,9 +210,8 @@ TEST_CASE("Watch: random writes never leave a watcher more than its threshold of
         REQUIRE(db.CancelStops(kDefaultScenario, vehicle, kind == 2 ? "" : trip, index, std::nullopt, &removed).ok());
       } else if (op <= 8) {
         const uint32_t station = static_cast<uint32_t>(uniform(0, 2));
-        const std::vector<PointUpdate> u = {
-            {0, uniform(0, 1) == 0 ? PointStatus::kAvailable : PointStatus::kCharging,
-             kT0 + Min(static_cast<double>(uniform(1, 120)))}};
+        const std::vector<PointUpdate> u = {{0, uniform(0, 1) == 0 ? PointStatus::kAvailable : PointStatus::kCharging,
+                                             kT0 + Min(static_cast<double>(uniform(1, 120)))}};
         REQUIRE(db.ReportStatus(kDefaultScenario, station, u, std::nullopt).ok());
       } else {
         const int64_t hour = (22 + uniform(0, 3)) % 24;  // the hours the stops arrive in
@@ -230,8 +229,8 @@ TEST_CASE("Watch: random writes never leave a watcher more than its threshold of
           REQUIRE(db.EstimateWaits(kDefaultScenario, {&q, 1}, w.stats, std::nullopt, &out).ok());
           auto told = w.told.find(key);
           REQUIRE(told != w.told.end());  // every stop of mine was reported at least once
-          INFO("round " << round << " step " << step << " op " << op << " " << key.vehicle << "/" << key.trip
-                        << "/" << key.index);
+          INFO("round " << round << " step " << step << " op " << op << " " << key.vehicle << "/" << key.trip << "/"
+                        << key.index);
           REQUIRE(std::abs(out[0].wait - told->second) <= w.threshold);
           ++checks;
         }

@@ -3,16 +3,16 @@
 
 // Calls by method name with hand-encoded bytes, for the services whose .proto we do not ship
 // (grpc.health.v1, grpc.reflection.v1alpha): the tests need no generated code for them.
-#include <google/protobuf/unknown_field_set.h>
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
-
-#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <catch2/catch.hpp>
+#include <google/protobuf/unknown_field_set.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
 
 namespace evr::testing {
 

@@ -8,10 +8,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "router/import/graphml_import.h"
-#include "router/build/network_build.h"
-#include "router/import/osm_import.h"
 #include "router/base/pareto.h"
+#include "router/build/network_build.h"
+#include "router/import/graphml_import.h"
+#include "router/import/osm_import.h"
 #include "router/import/station_import.h"
 #include "tests/test_data.h"
 
@@ -84,8 +84,12 @@ inline RoadNetwork RandomNetwork(uint32_t seed, int side = 10, int stations = 0)
   }
   std::vector<StationInput> station_inputs;
   for (int i = 0; i < stations; ++i) {
-    station_inputs.push_back({"s" + std::to_string(i), "", "", {49.0 + 0.01 * side * jitter(rng) * 2.5,
-                              8.0 + 0.015 * side * jitter(rng) * 2.5}, 2, 50});
+    station_inputs.push_back({"s" + std::to_string(i),
+                              "",
+                              "",
+                              {49.0 + 0.01 * side * jitter(rng) * 2.5, 8.0 + 0.015 * side * jitter(rng) * 2.5},
+                              2,
+                              50});
   }
   const PaperEnergyModel energy;
   absl::StatusOr<RoadNetwork> network = BuildNetwork(in, station_inputs, profile, energy, {}, nullptr);

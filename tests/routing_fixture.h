@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "router/precompute/precompute_routing.h"
+#include "router/search/routing_data.h"
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
-#include "router/search/routing_data.h"
-#include "router/precompute/precompute_routing.h"
 #include "router/storage/routing_sections.h"
 
 namespace evr::testing {
@@ -24,8 +24,7 @@ struct PreparedRouting {
 
 // nullptr when writing or loading fails (the caller REQUIREs it).
 inline std::unique_ptr<PreparedRouting> PrepareRouting(const RoadNetwork& network, const std::vector<float>& caps,
-                                                       const std::string& name,
-                                                       uint64_t tree_budget_mwh = 100'000'000,
+                                                       const std::string& name, uint64_t tree_budget_mwh = 100'000'000,
                                                        uint64_t pair_budget_mwh = 0) {
   const std::string path = (std::filesystem::temp_directory_path() / ("evr_routing_fixture_" + name + ".evr")).string();
   {

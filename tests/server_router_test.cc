@@ -2,11 +2,6 @@
 // sets prepared from EVR_DATA_DIR by evr-prepare, and a real CsdbServer for waits. Answers are
 // compared with the core called directly; every error status, health, reflection, deadlines,
 // cancellation, CSDB waits and outages, and concurrent clients are covered.
-#include <google/protobuf/unknown_field_set.h>
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/grpcpp.h>
-
-#include <catch2/catch.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,18 +12,23 @@
 #include <random>
 #include <thread>
 
+#include <catch2/catch.hpp>
+#include <google/protobuf/unknown_field_set.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
+
 #include "absl/strings/str_cat.h"
 #include "csdb/database.h"
 #include "proto/csdb.grpc.pb.h"
 #include "proto/router.grpc.pb.h"
-#include "router/planner/planner.h"
 #include "router/export/route_geometry.h"
+#include "router/planner/planner.h"
 #include "router/planner/station_distances.h"
 #include "server/csdb_oracle.h"
 #include "server/csdb_server.h"
-#include "tests/grpc_raw_calls.h"
 #include "server/csdb_stations.h"
 #include "server/router_server.h"
+#include "tests/grpc_raw_calls.h"
 #include "tests/test_data.h"
 
 namespace evr::server {
@@ -45,12 +45,13 @@ std::string PreparedDataSet(const std::string& name) {
   static std::map<std::string, std::string> done;
   if (auto it = done.find(name); it != done.end()) return it->second;
   const std::optional<std::string> stations = testing::DataFile("charging/bnetza-ladesaeulenregister-2022-01-01.csv");
-  const std::optional<std::string> roads = testing::DataFile(
-      name == "germany" ? "roads/de-etisplus-impact-graph.graphml" : "osm/heidelberg-ors.osm.pbf");
+  const std::optional<std::string> roads =
+      testing::DataFile(name == "germany" ? "roads/de-etisplus-impact-graph.graphml" : "osm/heidelberg-ors.osm.pbf");
   std::string path;
   if (stations && roads) {
-    path = (std::filesystem::temp_directory_path() / ("evr_server_router_test_" + name + "_" +
-                                                      std::to_string(::getpid()) + ".evr")).string();
+    path = (std::filesystem::temp_directory_path() /
+            ("evr_server_router_test_" + name + "_" + std::to_string(::getpid()) + ".evr"))
+               .string();
     const std::string cmd = std::string(EVR_PREPARE_BINARY) + " --roads '" + *roads + "' --stations '" + *stations +
                             "' --max-snap-km 2 --no-progress --log-level warn" +
                             (name == "germany" ? " --profile autobahn" : "") + " --out '" + path + "' >/dev/null";
@@ -64,17 +65,17 @@ std::string PreparedDataSet(const std::string& name) {
 struct Cleanup {
   ~Cleanup() {
     for (const char* name : {"germany", "heidelberg"}) {
-      std::filesystem::remove(std::filesystem::temp_directory_path() /
-                              (std::string("evr_server_router_test_") + name + "_" + std::to_string(::getpid()) + ".evr"));
+      std::filesystem::remove(std::filesystem::temp_directory_path() / (std::string("evr_server_router_test_") + name +
+                                                                        "_" + std::to_string(::getpid()) + ".evr"));
     }
   }
 } cleanup;
 
-#define EVR_REQUIRE_DATASET(var, name)                                           \
-  const std::string var = PreparedDataSet(name);                                 \
-  if (var.empty()) {                                                             \
-    WARN("skipped: the " << name << " inputs are not under EVR_DATA_DIR");       \
-    return;                                                                      \
+#define EVR_REQUIRE_DATASET(var, name)                                     \
+  const std::string var = PreparedDataSet(name);                           \
+  if (var.empty()) {                                                       \
+    WARN("skipped: the " << name << " inputs are not under EVR_DATA_DIR"); \
+    return;                                                                \
   }
 
 std::unique_ptr<grpc::ClientContext> Ctx(int timeout_ms = 60'000) {
@@ -290,7 +291,8 @@ TEST_CASE("ComputeParetoRoutes equals the core's Pareto sets, with geometry", "[
         resp.Clear();
         REQUIRE(r.stub->ComputeParetoRoutes(Ctx().get(), req, &resp).ok());
         REQUIRE(resp.routes_size() >= 1);
-        CHECK(resp.routes(resp.routes_size() - 1).energy_kwh() == Approx(static_cast<double>(want.back().cost.energy_mwh) / 1e6));
+        CHECK(resp.routes(resp.routes_size() - 1).energy_kwh() ==
+              Approx(static_cast<double>(want.back().cost.energy_mwh) / 1e6));
         CHECK(resp.routes(0).polyline().empty());
       }
     }
@@ -502,7 +504,7 @@ TEST_CASE("Health is SERVING and reflection lists the Router", "[router_server]"
   const std::string service = "evr.router.v1.Router";
   std::string response;
   REQUIRE(testing::RawUnary(r.channel, "/grpc.health.v1.Health/Check",
-                   std::string("\x0a", 1) + static_cast<char>(service.size()) + service, &response)
+                            std::string("\x0a", 1) + static_cast<char>(service.size()) + service, &response)
               .ok());
   CHECK(response == std::string("\x08\x01", 2));
 
@@ -708,7 +710,7 @@ TEST_CASE("Waits from wait profiles equal per-batch EstimateWaits, in one CSDB c
     o.per_batch = true;
     CsdbOracle batched(csdb.stub.get(), o);
     o.per_batch = false;
-    CsdbOracle older(old.stub(), o);  // falls back to EstimateWaits by itself
+    CsdbOracle older(old.stub(), o);             // falls back to EstimateWaits by itself
     CsdbOracle small(csdb.small_stub.get(), o);  // so does it when the profiles exceed 4 MB
     const size_t batch = CsdbOracle::kPreferredBatch;
     absl::StatusOr<Plan> a = core.PlanTrip(plan_req, BatchedAs(profiles, batch));
@@ -751,7 +753,6 @@ TEST_CASE("Waits from wait profiles equal per-batch EstimateWaits, in one CSDB c
     CHECK(resp.totals().total_s() == Approx(a->total_s));
     CHECK(resp.totals().waiting_s() == Approx(a->waiting_s));
     REQUIRE(resp.stops_size() == static_cast<int>(a->stops.size()));
-
   }
   CHECK(waited > 0);  // the filled CSDB does make plans wait
 }

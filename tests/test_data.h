@@ -24,13 +24,12 @@ inline std::optional<std::string> DataFile(const std::string& relative) {
 }  // namespace evr::testing
 
 // Skips the rest of a test case with a clear message when a shared data file is missing.
-#define EVR_REQUIRE_DATA_FILE(var, relative)                                              \
-  const std::optional<std::string> var##_opt = ::evr::testing::DataFile(relative);       \
-  if (!var##_opt) {                                                                       \
-    WARN("skipped: " << (relative) << " not found under EVR_DATA_DIR=" <<                 \
-         ::evr::testing::DataDir().string());                                            \
-    return;                                                                               \
-  }                                                                                       \
+#define EVR_REQUIRE_DATA_FILE(var, relative)                                                                   \
+  const std::optional<std::string> var##_opt = ::evr::testing::DataFile(relative);                             \
+  if (!var##_opt) {                                                                                            \
+    WARN("skipped: " << (relative) << " not found under EVR_DATA_DIR=" << ::evr::testing::DataDir().string()); \
+    return;                                                                                                    \
+  }                                                                                                            \
   const std::string& var = *var##_opt
 
 #endif  // EVROUTE_TESTS_TEST_DATA_H_

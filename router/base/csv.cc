@@ -13,22 +13,18 @@ namespace {
 constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 constexpr std::string_view kNoBreakSpace = "\xC2\xA0";
 
-bool IsAsciiSpace(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
-}
+bool IsAsciiSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
 
 char AsciiLower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
 bool EqualsIgnoreAsciiCase(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return AsciiLower(x) == AsciiLower(y);
-         });
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return AsciiLower(x) == AsciiLower(y); });
 }
 
 }  // namespace
 
-CsvReader::CsvReader(std::string_view text, char delimiter)
-    : text_(StripUtf8Bom(text)), delimiter_(delimiter) {}
+CsvReader::CsvReader(std::string_view text, char delimiter) : text_(StripUtf8Bom(text)), delimiter_(delimiter) {}
 
 bool CsvReader::Next(CsvRecord& record) {
   if (!status_.ok()) return false;
@@ -181,8 +177,7 @@ std::optional<size_t> FindCsvColumn(const std::vector<std::string>& header, std:
   return std::nullopt;
 }
 
-std::optional<size_t> FindCsvColumnByPrefix(const std::vector<std::string>& header,
-                                            std::string_view prefix) {
+std::optional<size_t> FindCsvColumnByPrefix(const std::vector<std::string>& header, std::string_view prefix) {
   for (size_t i = 0; i < header.size(); ++i) {
     if (std::string_view(header[i]).starts_with(prefix)) return i;
   }

@@ -84,8 +84,7 @@ CsvNumber ParseCsvNumber(std::string_view cell);
 // The index of the first header cell equal to `name` ignoring ASCII case, or starting with
 // `prefix` (case-sensitive, for names that vary in their suffix between releases).
 std::optional<size_t> FindCsvColumn(const std::vector<std::string>& header, std::string_view name);
-std::optional<size_t> FindCsvColumnByPrefix(const std::vector<std::string>& header,
-                                            std::string_view prefix);
+std::optional<size_t> FindCsvColumnByPrefix(const std::vector<std::string>& header, std::string_view prefix);
 
 }  // namespace evr
 

@@ -12,8 +12,7 @@ double HaversineM(LatLon a, LatLon b) {
   const double dlat = (b.lat - a.lat) * kDegToRad;
   const double dlon = (b.lon - a.lon) * kDegToRad;
   const double s = std::sin(dlat / 2) * std::sin(dlat / 2) +
-                   std::cos(a.lat * kDegToRad) * std::cos(b.lat * kDegToRad) * std::sin(dlon / 2) *
-                       std::sin(dlon / 2);
+                   std::cos(a.lat * kDegToRad) * std::cos(b.lat * kDegToRad) * std::sin(dlon / 2) * std::sin(dlon / 2);
   return 2 * kEarthRadiusM * std::asin(std::min(1.0, std::sqrt(s)));
 }
 

@@ -25,13 +25,10 @@ inline FixedLatLon ToFixed(LatLon p) {
   return {static_cast<int32_t>(std::lround(p.lat * kCoordinateScale)),
           static_cast<int32_t>(std::lround(p.lon * kCoordinateScale))};
 }
-inline LatLon FromFixed(FixedLatLon p) {
-  return {p.lat / kCoordinateScale, p.lon / kCoordinateScale};
-}
+inline LatLon FromFixed(FixedLatLon p) { return {p.lat / kCoordinateScale, p.lon / kCoordinateScale}; }
 
 inline bool IsValidLatLon(LatLon p) {
-  return std::isfinite(p.lat) && std::isfinite(p.lon) && p.lat >= -90 && p.lat <= 90 &&
-         p.lon >= -180 && p.lon <= 180;
+  return std::isfinite(p.lat) && std::isfinite(p.lon) && p.lat >= -90 && p.lat <= 90 && p.lon >= -180 && p.lon <= 180;
 }
 
 // Great-circle distance in metres.
@@ -40,7 +37,7 @@ double HaversineM(LatLon a, LatLon b);
 // The closest point to `p` on segment a-b, in a local equirectangular projection (exact enough
 // for segments of a few km, which is all that snapping needs).
 struct SegmentProjection {
-  double fraction = 0;   // 0 at a, 1 at b
+  double fraction = 0;  // 0 at a, 1 at b
   LatLon point;
   double distance_m = 0;  // haversine from p to point
 };

@@ -21,7 +21,8 @@ class Interrupt {
 // Stops at a steady-clock deadline or when `cancel()` was called.
 class DeadlineInterrupt final : public Interrupt {
  public:
-  explicit DeadlineInterrupt(std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max())
+  explicit DeadlineInterrupt(
+      std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max())
       : deadline_(deadline) {}
   absl::Status Check() const override {
     if (cancelled_.load(std::memory_order_relaxed)) return absl::CancelledError("the call was cancelled");

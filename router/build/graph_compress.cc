@@ -25,14 +25,10 @@ struct Adjacency {
       arc[fill[by_tail ? a.tail : a.head]++] = i;
     }
   }
-  std::span<const uint32_t> of(uint32_t v) const {
-    return {arc.data() + first[v], arc.data() + first[v + 1]};
-  }
+  std::span<const uint32_t> of(uint32_t v) const { return {arc.data() + first[v], arc.data() + first[v + 1]}; }
 };
 
-bool SameRoad(const WorkArc& a, const WorkArc& b) {
-  return a.road_class == b.road_class && a.speed_kmh == b.speed_kmh;
-}
+bool SameRoad(const WorkArc& a, const WorkArc& b) { return a.road_class == b.road_class && a.speed_kmh == b.speed_kmh; }
 
 }  // namespace
 
@@ -49,7 +45,8 @@ WorkGraph MakeSegments(const RoadInput& input) {
       total += lengths[i];
     }
     if (std::isfinite(way.length_m) && way.length_m > 0) {
-      for (double& l : lengths) l = total > 0 ? l * way.length_m / total : way.length_m / static_cast<double>(lengths.size());
+      for (double& l : lengths)
+        l = total > 0 ? l * way.length_m / total : way.length_m / static_cast<double>(lengths.size());
     }
     for (uint32_t i = 0; i + 1 < way.node_count; ++i) {
       const uint32_t u = nodes[i], v = nodes[i + 1];
@@ -117,12 +114,11 @@ int64_t KeepLargestScc(WorkGraph* graph, uint32_t* kept_nodes) {
     graph->arcs.clear();
     return 0;
   }
-  const uint32_t largest = static_cast<uint32_t>(
-      std::max_element(component_size.begin(), component_size.end()) - component_size.begin());
+  const uint32_t largest =
+      static_cast<uint32_t>(std::max_element(component_size.begin(), component_size.end()) - component_size.begin());
   *kept_nodes = component_size[largest];
-  std::erase_if(graph->arcs, [&](const WorkArc& a) {
-    return component[a.tail] != largest || component[a.head] != largest;
-  });
+  std::erase_if(graph->arcs,
+                [&](const WorkArc& a) { return component[a.tail] != largest || component[a.head] != largest; });
   return static_cast<int64_t>(component_size.size());
 }
 
@@ -146,8 +142,7 @@ void CompressChains(WorkGraph* graph) {
       // Pair each incoming arc with the outgoing one that leaves towards the other neighbour.
       const WorkArc* to_b = o0.head == b ? &o0 : (o1.head == b ? &o1 : nullptr);
       const WorkArc* to_a = o0.head == a ? &o0 : (o1.head == a ? &o1 : nullptr);
-      through[v] = to_a != nullptr && to_b != nullptr && to_a != to_b && SameRoad(i0, *to_b) &&
-                   SameRoad(i1, *to_a);
+      through[v] = to_a != nullptr && to_b != nullptr && to_a != to_b && SameRoad(i0, *to_b) && SameRoad(i1, *to_a);
     }
   }
 

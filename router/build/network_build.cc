@@ -1,4 +1,3 @@
-#include "absl/strings/string_view.h"
 #include "router/build/network_build.h"
 
 #include <algorithm>
@@ -6,6 +5,7 @@
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "router/build/work_graph.h"
 
 namespace evr {
@@ -26,8 +26,7 @@ uint64_t MortonKey(LatLon p) {
 }
 
 RoadNetwork Finalize(const internal::WorkGraph& g, const std::vector<StationInput>& stations,
-                     const internal::AttachResult& attached, const Profile& profile,
-                     const EnergyModel& energy) {
+                     const internal::AttachResult& attached, const Profile& profile, const EnergyModel& energy) {
   constexpr uint32_t kNone = ~uint32_t{0};
   std::vector<uint32_t> used;
   {
@@ -119,8 +118,8 @@ absl::StatusOr<RoadNetwork> BuildNetwork(const RoadInput& input, const std::vect
   NetworkBuildStats& st = stats != nullptr ? *stats : local;
   for (const RoadInput::Way& w : input.ways) {
     if (!std::isfinite(w.speed_kmh) || w.speed_kmh <= 0) {
-      return absl::InvalidArgumentError(absl::StrCat("a way of class ", RoadClassName(w.road_class),
-                                                     " has speed ", w.speed_kmh, " km/h"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("a way of class ", RoadClassName(w.road_class), " has speed ", w.speed_kmh, " km/h"));
     }
   }
   if (!std::isfinite(options.max_snap_km) || options.max_snap_km < 0) {
@@ -138,7 +137,8 @@ absl::StatusOr<RoadNetwork> BuildNetwork(const RoadInput& input, const std::vect
   st.components = internal::KeepLargestScc(&g, &kept);
   st.scc_nodes = kept;
   st.scc_arcs = static_cast<int64_t>(g.arcs.size());
-  if (g.arcs.empty()) return absl::InvalidArgumentError("no strongly connected road network (all roads one-way dead ends?)");
+  if (g.arcs.empty())
+    return absl::InvalidArgumentError("no strongly connected road network (all roads one-way dead ends?)");
   Report(progress, "strongly connected components", 1);
 
   Report(progress, "chain compression", 0);
@@ -153,9 +153,8 @@ absl::StatusOr<RoadNetwork> BuildNetwork(const RoadInput& input, const std::vect
 
   Report(progress, "station attachment", 0);
   st.stations_read = static_cast<int64_t>(stations.size());
-  internal::AttachResult attached =
-      internal::AttachStations(stations, options.max_snap_km * 1000.0, profile.station_detour_factor,
-                               profile.station_access_speed_kmh, &g);
+  internal::AttachResult attached = internal::AttachStations(
+      stations, options.max_snap_km * 1000.0, profile.station_detour_factor, profile.station_access_speed_kmh, &g);
   st.stations_attached = static_cast<int64_t>(attached.attached.size());
   st.stations_left_out = attached.left_out;
   st.left_out_examples = attached.left_out_examples;

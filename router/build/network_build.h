@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "router/model/energy_model.h"
-#include "router/import/profile.h"
 #include "router/base/progress.h"
+#include "router/import/profile.h"
 #include "router/import/road_input.h"
+#include "router/model/energy_model.h"
 #include "router/network/road_network.h"
 
 namespace evr {

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "absl/strings/string_view.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/string_view.h"
 #include "router/build/work_graph.h"
 
 namespace evr::internal {
@@ -23,8 +23,7 @@ class SegmentGrid {
     uint32_t segment;  // 0 = tail to first geometry point
   };
 
-  SegmentGrid(const WorkGraph& g, double cell_deg, double cos_lat0)
-      : g_(g), cell_(cell_deg), kx_(cos_lat0) {
+  SegmentGrid(const WorkGraph& g, double cell_deg, double cos_lat0) : g_(g), cell_(cell_deg), kx_(cos_lat0) {
     for (uint32_t a = 0; a < g.arcs.size(); ++a) {
       const uint32_t points = g.arcs[a].geometry_count + 2;
       for (uint32_t s = 0; s + 1 < points; ++s) Insert(a, s);
@@ -96,15 +95,14 @@ std::vector<double> CumulativeLengths(const SegmentGrid& grid, const WorkArc& ar
 
 // The reverse twin of an arc of a two-way road: same ends swapped, same class, speed, length and
 // geometry reversed. kNone when the road is one-way here.
-uint32_t FindTwin(const WorkGraph& g, const absl::flat_hash_map<uint64_t, std::vector<uint32_t>>& by_ends,
-                  uint32_t a) {
+uint32_t FindTwin(const WorkGraph& g, const absl::flat_hash_map<uint64_t, std::vector<uint32_t>>& by_ends, uint32_t a) {
   const WorkArc& x = g.arcs[a];
   auto it = by_ends.find((uint64_t{x.head} << 32) | x.tail);
   if (it == by_ends.end()) return ~uint32_t{0};
   for (uint32_t b : it->second) {
     const WorkArc& y = g.arcs[b];
-    if (b == a || y.road_class != x.road_class || y.speed_kmh != x.speed_kmh ||
-        y.geometry_count != x.geometry_count || std::abs(y.length_m - x.length_m) > 1e-3) {
+    if (b == a || y.road_class != x.road_class || y.speed_kmh != x.speed_kmh || y.geometry_count != x.geometry_count ||
+        std::abs(y.length_m - x.length_m) > 1e-3) {
       continue;
     }
     bool same = true;
@@ -179,8 +177,8 @@ void StationAttacher::SnapAll(AttachResult* result) {
     }
     ++result->left_out;
     if (result->left_out_examples.size() < kExamples) {
-      result->left_out_examples.push_back(absl::StrFormat(
-          "%s (%.5f, %.5f): no road within %.1f km", stations_[s].source_id, p.lat, p.lon, max_snap_m_ / 1000));
+      result->left_out_examples.push_back(absl::StrFormat("%s (%.5f, %.5f): no road within %.1f km",
+                                                          stations_[s].source_id, p.lat, p.lon, max_snap_m_ / 1000));
     }
   }
 }
@@ -283,8 +281,8 @@ std::vector<WorkArc> StationAttacher::Pieces(const WorkArc& original, const std:
     WorkArc piece = original;
     piece.tail = from_node;
     piece.head = to_node;
-    piece.length_m = total > 0 ? (to_offset - from_offset) * scale
-                               : original.length_m / static_cast<double>(cuts.size());
+    piece.length_m =
+        total > 0 ? (to_offset - from_offset) * scale : original.length_m / static_cast<double>(cuts.size());
     piece.geometry_first = static_cast<uint32_t>(g_.geometry.size());
     while (point <= original.geometry_count && cum[point] < to_offset) {
       const uint32_t id = g_.geometry[original.geometry_first + point - 1];
@@ -337,8 +335,8 @@ void StationAttacher::AddStationNodes(double detour_factor, double access_speed_
 
 }  // namespace
 
-AttachResult AttachStations(const std::vector<StationInput>& stations, double max_snap_m,
-                            double detour_factor, double access_speed_kmh, WorkGraph* graph) {
+AttachResult AttachStations(const std::vector<StationInput>& stations, double max_snap_m, double detour_factor,
+                            double access_speed_kmh, WorkGraph* graph) {
   AttachResult result;
   if (graph->arcs.empty() || stations.empty()) {
     result.left_out = static_cast<int64_t>(stations.size());

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "router/base/geo.h"
-#include "router/network/road_class.h"
 #include "router/import/road_input.h"
+#include "router/network/road_class.h"
 
 namespace evr::internal {
 
@@ -61,8 +61,8 @@ void CompressChains(WorkGraph* graph);
 
 // Snaps each station to the closest point on the network within max_snap_m, splitting the arc
 // (and its reverse twin) there, and joins a new station node to it by an access leg both ways.
-AttachResult AttachStations(const std::vector<StationInput>& stations, double max_snap_m,
-                            double detour_factor, double access_speed_kmh, WorkGraph* graph);
+AttachResult AttachStations(const std::vector<StationInput>& stations, double max_snap_m, double detour_factor,
+                            double access_speed_kmh, WorkGraph* graph);
 
 }  // namespace evr::internal
 

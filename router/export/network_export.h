@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "router/storage/dataset.h"
 #include "router/base/progress.h"
 #include "router/network/road_network.h"
+#include "router/storage/dataset.h"
 
 namespace evr {
 

@@ -19,18 +19,17 @@ namespace evr {
 // network nodes driven through, with the time and energy spent up to each, and the polyline
 // (nodes plus each arc's interior geometry) with its length.
 struct RouteTrace {
-  std::vector<uint32_t> nodes;            // source, then the head of every step
-  std::vector<double> node_time_s;        // from the start, per node (same size as nodes)
-  std::vector<double> node_energy_kwh;    // likewise
-  std::vector<LatLon> points;             // nodes and interior geometry, tail to head
+  std::vector<uint32_t> nodes;          // source, then the head of every step
+  std::vector<double> node_time_s;      // from the start, per node (same size as nodes)
+  std::vector<double> node_energy_kwh;  // likewise
+  std::vector<LatLon> points;           // nodes and interior geometry, tail to head
   double length_m = 0;
 };
 
 // The steps must form a path starting at `source` (each arc's tail is the previous head);
 // InvalidArgument names the first step that does not (or an arc/alternative out of range).
 // An empty path gives the source alone.
-absl::StatusOr<RouteTrace> TraceRoute(const RoadNetworkView& network, uint32_t source,
-                                      std::span<const PathStep> steps);
+absl::StatusOr<RouteTrace> TraceRoute(const RoadNetworkView& network, uint32_t source, std::span<const PathStep> steps);
 
 // Google's encoded polyline format with 10^precision units per degree (5 is Google's own, 6 is
 // OSRM's and our API's). Each coordinate is rounded to its unit before the deltas are taken, so

@@ -1,7 +1,5 @@
 #include "router/import/graphml_import.h"
 
-#include <expat.h>
-
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -15,6 +13,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <expat.h>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/ascii.h"
@@ -80,8 +80,7 @@ std::vector<absl::string_view> ListItems(absl::string_view value) {
   std::vector<absl::string_view> items;
   for (absl::string_view item : absl::StrSplit(v.substr(1, v.size() - 2), ',')) {
     item = absl::StripAsciiWhitespace(item);
-    if (item.size() >= 2 && (item.front() == '\'' || item.front() == '"') &&
-        item.back() == item.front()) {
+    if (item.size() >= 2 && (item.front() == '\'' || item.front() == '"') && item.back() == item.front()) {
       item = item.substr(1, item.size() - 2);
     }
     if (!item.empty()) items.push_back(item);
@@ -129,8 +128,7 @@ std::optional<std::vector<LatLon>> ParseLineString(absl::string_view wkt) {
   if (s.size() < 2 || s.back() != ')') return std::nullopt;
   std::vector<LatLon> points;
   for (absl::string_view pair : absl::StrSplit(s.substr(1, s.size() - 2), ',')) {
-    const std::vector<absl::string_view> numbers =
-        absl::StrSplit(pair, absl::ByAnyChar(" \t\r\n"), absl::SkipEmpty());
+    const std::vector<absl::string_view> numbers = absl::StrSplit(pair, absl::ByAnyChar(" \t\r\n"), absl::SkipEmpty());
     if (numbers.size() < 2) return std::nullopt;
     const std::optional<double> lon = ParseFinite(numbers[0]);
     const std::optional<double> lat = ParseFinite(numbers[1]);
@@ -158,9 +156,7 @@ class GraphMlReader {
         [](void* self, const XML_Char* name, const XML_Char** atts) {
           static_cast<GraphMlReader*>(self)->Start(LocalName(name), atts);
         },
-        [](void* self, const XML_Char* name) {
-          static_cast<GraphMlReader*>(self)->End(LocalName(name));
-        });
+        [](void* self, const XML_Char* name) { static_cast<GraphMlReader*>(self)->End(LocalName(name)); });
     XML_SetCharacterDataHandler(parser_, [](void* self, const XML_Char* text, int len) {
       GraphMlReader* r = static_cast<GraphMlReader*>(self);
       // Expat splits text at buffer ends and entity references: accumulate until </data>.
@@ -190,9 +186,10 @@ class GraphMlReader {
       if (absl::Status s = AddEdge(e, /*may_defer=*/false); !s.ok()) return s;
     }
     if (kept_ == 0) {
-      return absl::InvalidArgumentError(absl::StrCat(label_, ": no edges left after filtering by "
-                                                     "profile '", profile_.name, "' (",
-                                                     edges_read_, " read)"));
+      return absl::InvalidArgumentError(absl::StrCat(label_,
+                                                     ": no edges left after filtering by "
+                                                     "profile '",
+                                                     profile_.name, "' (", edges_read_, " read)"));
     }
     return absl::OkStatus();
   }
@@ -213,8 +210,7 @@ class GraphMlReader {
     return absl::InvalidArgumentError(absl::StrCat(label_, ", line ", line, ": ", what));
   }
   void Issue(const Edge& e, absl::string_view what) {
-    out_->issues.Add(absl::StrCat(label_, ", line ", e.line, ": edge '", e.source, "' -> '",
-                                  e.target, "': ", what));
+    out_->issues.Add(absl::StrCat(label_, ", line ", e.line, ": edge '", e.source, "' -> '", e.target, "': ", what));
   }
   // Every edge not added counts; `issue` empty: an ordinary filtering decision, not an issue.
   void Skip(const Edge& e, absl::string_view issue) {
@@ -254,8 +250,8 @@ class GraphMlReader {
       node_values_ = Values();
     } else if (name == "edge") {
       in_edge_ = true;
-      edge_ = Edge{std::string(Attribute(atts, "source")), std::string(Attribute(atts, "target")),
-                   Line(), std::nullopt, Values()};
+      edge_ = Edge{std::string(Attribute(atts, "source")), std::string(Attribute(atts, "target")), Line(), std::nullopt,
+                   Values()};
       const absl::string_view directed = Attribute(atts, "directed");
       if (directed == "true" || directed == "false") edge_.directed = directed == "true";
     } else if (name == "data" && (in_node_ || in_edge_)) {
@@ -300,8 +296,8 @@ class GraphMlReader {
       (a == Attr::kX ? p.lon : p.lat) = *v;
     }
     if (!IsValidLatLon(p)) {
-      return Error(node_line_, absl::StrCat("node '", node_id_, "' is out of range (lon ", p.lon,
-                                            ", lat ", p.lat, ")"));
+      return Error(node_line_,
+                   absl::StrCat("node '", node_id_, "' is out of range (lon ", p.lon, ", lat ", p.lat, ")"));
     }
     const uint32_t index = static_cast<uint32_t>(out_->node_coords.size());
     if (!node_index_.try_emplace(node_id_, index).second) {
@@ -321,8 +317,8 @@ class GraphMlReader {
         return absl::OkStatus();
       }
       const std::string& missing = source == node_index_.end() ? e.source : e.target;
-      return Error(e.line, absl::StrCat("edge '", e.source, "' -> '", e.target,
-                                        "' names unknown node '", missing, "'"));
+      return Error(e.line,
+                   absl::StrCat("edge '", e.source, "' -> '", e.target, "' names unknown node '", missing, "'"));
     }
     if (source->second == target->second) {
       Skip(e, "self-loop skipped");
@@ -351,8 +347,7 @@ class GraphMlReader {
 
     double length_m = std::numeric_limits<double>::quiet_NaN();  // NaN: the builder measures
     const bool in_km = !v[Slot(Attr::kLength)] && v[Slot(Attr::kDistance)];
-    if (const std::optional<std::string>& text = v[Slot(in_km ? Attr::kDistance : Attr::kLength)];
-        text) {
+    if (const std::optional<std::string>& text = v[Slot(in_km ? Attr::kDistance : Attr::kLength)]; text) {
       const std::optional<double> value = ParseFinite(*text);
       if (value && *value >= 0) {
         length_m = in_km ? *value * 1000 : *value;
@@ -364,9 +359,8 @@ class GraphMlReader {
 
     const std::optional<std::string>& maxspeed = v[Slot(Attr::kMaxspeed)];
     bool invalid = false;
-    const double speed_kmh = ResolveSpeedKmh(
-        profile_, *road_class, maxspeed ? ChooseMaxspeed(*maxspeed) : absl::string_view(),
-        &invalid);
+    const double speed_kmh =
+        ResolveSpeedKmh(profile_, *road_class, maxspeed ? ChooseMaxspeed(*maxspeed) : absl::string_view(), &invalid);
     if (invalid) Issue(e, absl::StrCat("invalid maxspeed '", *maxspeed, "', class default used"));
 
     std::vector<uint32_t> nodes = {source->second};
@@ -450,16 +444,14 @@ struct FileCloser {
 absl::Status ImportGraphMlFile(const std::string& path, const Profile& profile, RoadInput* out) {
   std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
   if (!file) {
-    return absl::NotFoundError(
-        absl::StrCat("cannot open GraphML file '", path, "': ", std::strerror(errno)));
+    return absl::NotFoundError(absl::StrCat("cannot open GraphML file '", path, "': ", std::strerror(errno)));
   }
   return RunImport(path, profile, out, [&](GraphMlReader& reader) -> absl::Status {
     std::vector<char> buffer(size_t{1} << 16);
     for (bool done = false; !done;) {
       const size_t n = std::fread(buffer.data(), 1, buffer.size(), file.get());
       if (std::ferror(file.get())) {
-        return absl::NotFoundError(
-            absl::StrCat("cannot read GraphML file '", path, "': ", std::strerror(errno)));
+        return absl::NotFoundError(absl::StrCat("cannot read GraphML file '", path, "': ", std::strerror(errno)));
       }
       done = std::feof(file.get()) != 0;
       if (absl::Status s = reader.Feed(buffer.data(), n, done); !s.ok()) return s;

@@ -1,4 +1,3 @@
-#include "absl/strings/string_view.h"
 #include "router/import/osm_import.h"
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "absl/strings/strip.h"
 #include "osmium/handler.hpp"
 #include "osmium/handler/node_locations_for_ways.hpp"
@@ -64,8 +64,7 @@ std::optional<Direction> WayDirection(const osmium::TagList& tags, RoadClass c) 
 
 class Handler : public osmium::handler::Handler {
  public:
-  explicit Handler(OsmImporter* importer, bool want_stations)
-      : importer_(importer), want_stations_(want_stations) {}
+  explicit Handler(OsmImporter* importer, bool want_stations) : importer_(importer), want_stations_(want_stations) {}
 
   void node(const osmium::Node& node) {
     if (!want_stations_ || !TagIs(node.tags(), "amenity", {"charging_station"})) return;
@@ -98,8 +97,8 @@ double ParseOsmPowerKw(absl::string_view value) {
   absl::string_view v = absl::StripAsciiWhitespace(value);
   if (size_t semi = v.find(';'); semi != absl::string_view::npos) v = v.substr(0, semi);
   double factor = 0;  // unknown unit until decided below
-  if (absl::ConsumeSuffix(&v, "kW") || absl::ConsumeSuffix(&v, "kw") ||
-      absl::ConsumeSuffix(&v, "kVA") || absl::ConsumeSuffix(&v, "KW")) {
+  if (absl::ConsumeSuffix(&v, "kW") || absl::ConsumeSuffix(&v, "kw") || absl::ConsumeSuffix(&v, "kVA") ||
+      absl::ConsumeSuffix(&v, "KW")) {
     factor = 1;
   } else if (absl::ConsumeSuffix(&v, "MW")) {
     factor = 1000;
@@ -108,8 +107,8 @@ double ParseOsmPowerKw(absl::string_view value) {
   }
   v = absl::StripAsciiWhitespace(v);
   double number = 0;
-  if (v.empty() || !absl::ascii_isdigit(static_cast<unsigned char>(v[0])) ||
-      !absl::SimpleAtod(v, &number) || !std::isfinite(number) || number <= 0) {
+  if (v.empty() || !absl::ascii_isdigit(static_cast<unsigned char>(v[0])) || !absl::SimpleAtod(v, &number) ||
+      !std::isfinite(number) || number <= 0) {
     return 0;
   }
   // Without a unit, mappers write kW ("50"); values above 1000 can only be watts.
@@ -132,8 +131,8 @@ void OsmImporter::AddWay(const osmium::Way& way) {
   if (highway == nullptr || roads_ == nullptr) return;
   ++roads_->ways_read;
   const std::optional<RoadClass> c = ParseRoadClass(highway);
-  if (!c || !profile_.rule(*c).included || *c == RoadClass::kStationAccess ||
-      TagIs(way.tags(), "area", {"yes"}) || MotorVehiclesBarred(way.tags())) {
+  if (!c || !profile_.rule(*c).included || *c == RoadClass::kStationAccess || TagIs(way.tags(), "area", {"yes"}) ||
+      MotorVehiclesBarred(way.tags())) {
     ++roads_->ways_skipped;
     return;
   }

@@ -4,12 +4,12 @@
 #include <cstdint>
 #include <string>
 
-#include "absl/strings/string_view.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
-#include "router/import/profile.h"
+#include "absl/strings/string_view.h"
 #include "router/base/progress.h"
+#include "router/import/profile.h"
 #include "router/import/road_input.h"
 #include "router/import/station_import.h"
 

@@ -1,4 +1,3 @@
-#include "absl/strings/string_view.h"
 #include "router/import/profile.h"
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
 #include "absl/strings/strip.h"
 
 namespace evr {
@@ -27,11 +27,11 @@ struct ClassDefault {
 };
 // Typical speeds where OSM gives no maxspeed; near OSRM's car profile, motorway at the cap.
 constexpr ClassDefault kDefaultSpeeds[] = {
-    {RoadClass::kMotorway, 130},     {RoadClass::kMotorwayLink, 60}, {RoadClass::kTrunk, 100},
-    {RoadClass::kTrunkLink, 50},     {RoadClass::kPrimary, 80},      {RoadClass::kPrimaryLink, 50},
-    {RoadClass::kSecondary, 70},     {RoadClass::kSecondaryLink, 40}, {RoadClass::kTertiary, 60},
-    {RoadClass::kTertiaryLink, 40},  {RoadClass::kUnclassified, 50}, {RoadClass::kResidential, 30},
-    {RoadClass::kLivingStreet, 7},   {RoadClass::kService, 20},      {RoadClass::kStationAccess, 50},
+    {RoadClass::kMotorway, 130},    {RoadClass::kMotorwayLink, 60},  {RoadClass::kTrunk, 100},
+    {RoadClass::kTrunkLink, 50},    {RoadClass::kPrimary, 80},       {RoadClass::kPrimaryLink, 50},
+    {RoadClass::kSecondary, 70},    {RoadClass::kSecondaryLink, 40}, {RoadClass::kTertiary, 60},
+    {RoadClass::kTertiaryLink, 40}, {RoadClass::kUnclassified, 50},  {RoadClass::kResidential, 30},
+    {RoadClass::kLivingStreet, 7},  {RoadClass::kService, 20},       {RoadClass::kStationAccess, 50},
 };
 
 Profile EmptyProfile() {
@@ -46,9 +46,8 @@ Profile EmptyProfile() {
 Profile PaperProfile() {
   Profile p = EmptyProfile();
   p.name = "paper";
-  for (RoadClass c : {RoadClass::kMotorway, RoadClass::kMotorwayLink, RoadClass::kTrunk,
-                      RoadClass::kTrunkLink, RoadClass::kPrimary, RoadClass::kPrimaryLink,
-                      RoadClass::kSecondary, RoadClass::kSecondaryLink}) {
+  for (RoadClass c : {RoadClass::kMotorway, RoadClass::kMotorwayLink, RoadClass::kTrunk, RoadClass::kTrunkLink,
+                      RoadClass::kPrimary, RoadClass::kPrimaryLink, RoadClass::kSecondary, RoadClass::kSecondaryLink}) {
     p.rule(c).included = true;
   }
   return p;
@@ -57,8 +56,8 @@ Profile PaperProfile() {
 Profile CarProfile() {
   Profile p = PaperProfile();
   p.name = "car";
-  for (RoadClass c : {RoadClass::kTertiary, RoadClass::kTertiaryLink, RoadClass::kUnclassified,
-                      RoadClass::kResidential, RoadClass::kLivingStreet, RoadClass::kService}) {
+  for (RoadClass c : {RoadClass::kTertiary, RoadClass::kTertiaryLink, RoadClass::kUnclassified, RoadClass::kResidential,
+                      RoadClass::kLivingStreet, RoadClass::kService}) {
     p.rule(c).included = true;
   }
   return p;
@@ -78,20 +77,20 @@ struct ZoneLimit {
   double kmh;  // 0: no limit
 };
 constexpr ZoneLimit kZoneLimits[] = {
-    {"DE:urban", 50},      {"DE:rural", 100},     {"DE:motorway", 0},     {"DE:living_street", 7},
-    {"DE:bicycle_road", 30}, {"DE:zone30", 30},   {"DE:zone:30", 30},     {"DE:zone20", 20},
-    {"DE:zone:20", 20},    {"DE:zone10", 10},     {"DE:zone:10", 10},     {"DE:trunk", 0},
-    {"AT:urban", 50},      {"AT:rural", 100},     {"AT:motorway", 130},   {"AT:trunk", 100},
-    {"CH:urban", 50},      {"CH:rural", 80},      {"CH:trunk", 100},      {"CH:motorway", 120},
-    {"FR:urban", 50},      {"FR:rural", 80},      {"FR:motorway", 130},   {"FR:zone30", 30},
-    {"ES:urban", 50},      {"ES:rural", 90},      {"ES:motorway", 120},   {"AD:urban", 50},
-    {"AD:rural", 90},      {"IT:urban", 50},      {"IT:rural", 90},       {"IT:motorway", 130},
-    {"LI:urban", 50},      {"LI:rural", 80},      {"NL:urban", 50},       {"NL:rural", 80},
-    {"NL:motorway", 130},  {"BE:urban", 50},      {"BE:motorway", 120},   {"GB:nsl_single", 96.56},
+    {"DE:urban", 50},        {"DE:rural", 100},       {"DE:motorway", 0},   {"DE:living_street", 7},
+    {"DE:bicycle_road", 30}, {"DE:zone30", 30},       {"DE:zone:30", 30},   {"DE:zone20", 20},
+    {"DE:zone:20", 20},      {"DE:zone10", 10},       {"DE:zone:10", 10},   {"DE:trunk", 0},
+    {"AT:urban", 50},        {"AT:rural", 100},       {"AT:motorway", 130}, {"AT:trunk", 100},
+    {"CH:urban", 50},        {"CH:rural", 80},        {"CH:trunk", 100},    {"CH:motorway", 120},
+    {"FR:urban", 50},        {"FR:rural", 80},        {"FR:motorway", 130}, {"FR:zone30", 30},
+    {"ES:urban", 50},        {"ES:rural", 90},        {"ES:motorway", 120}, {"AD:urban", 50},
+    {"AD:rural", 90},        {"IT:urban", 50},        {"IT:rural", 90},     {"IT:motorway", 130},
+    {"LI:urban", 50},        {"LI:rural", 80},        {"NL:urban", 50},     {"NL:rural", 80},
+    {"NL:motorway", 130},    {"BE:urban", 50},        {"BE:motorway", 120}, {"GB:nsl_single", 96.56},
     {"GB:nsl_dual", 112.65}, {"GB:motorway", 112.65}, {"IM:nsl_single", 0}, {"IM:nsl_dual", 0},
-    {"IM:motorway", 0},    {"PL:urban", 50},      {"PL:rural", 90},       {"PL:motorway", 140},
-    {"CZ:urban", 50},      {"CZ:rural", 90},      {"CZ:motorway", 130},   {"DK:urban", 50},
-    {"DK:rural", 80},      {"DK:motorway", 130},  {"LU:urban", 50},       {"LU:rural", 90},
+    {"IM:motorway", 0},      {"PL:urban", 50},        {"PL:rural", 90},     {"PL:motorway", 140},
+    {"CZ:urban", 50},        {"CZ:rural", 90},        {"CZ:motorway", 130}, {"DK:urban", 50},
+    {"DK:rural", 80},        {"DK:motorway", 130},    {"LU:urban", 50},     {"LU:rural", 90},
     {"LU:motorway", 130},
 };
 
@@ -123,8 +122,7 @@ MaxspeedValue ParseSingleMaxspeed(absl::string_view raw) {
   v = absl::StripAsciiWhitespace(v);
   double number = 0;
   // SimpleAtod accepts "nan" and "inf": the range check below rejects them.
-  if (v.empty() || !absl::ascii_isdigit(static_cast<unsigned char>(v[0])) ||
-      !absl::SimpleAtod(v, &number)) {
+  if (v.empty() || !absl::ascii_isdigit(static_cast<unsigned char>(v[0])) || !absl::SimpleAtod(v, &number)) {
     return {Kind::kInvalid, 0};
   }
   const double kmh = number * factor;
@@ -133,8 +131,7 @@ MaxspeedValue ParseSingleMaxspeed(absl::string_view raw) {
 }
 
 absl::Status ParseLine(absl::string_view line, int line_number, Profile* p) {
-  std::vector<absl::string_view> words =
-      absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+  std::vector<absl::string_view> words = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
   if (words.empty()) return absl::OkStatus();
   auto error = [&](absl::string_view what) {
     return absl::InvalidArgumentError(absl::StrCat("profile line ", line_number, ": ", what));
@@ -206,8 +203,8 @@ absl::StatusOr<Profile> BuiltinProfile(absl::string_view name) {
   if (name == "paper") return PaperProfile();
   if (name == "car") return CarProfile();
   if (name == "autobahn") return AutobahnProfile();
-  return absl::NotFoundError(absl::StrCat("no built-in profile '", name, "' (known: ",
-                                          absl::StrJoin(BuiltinProfileNames(), ", "), ")"));
+  return absl::NotFoundError(
+      absl::StrCat("no built-in profile '", name, "' (known: ", absl::StrJoin(BuiltinProfileNames(), ", "), ")"));
 }
 
 std::vector<std::string> BuiltinProfileNames() { return {"paper", "car", "autobahn"}; }
@@ -232,8 +229,7 @@ absl::StatusOr<Profile> LoadProfile(absl::string_view name_or_path) {
   if (builtin.ok()) return builtin;
   std::ifstream in{std::string(name_or_path)};
   if (!in) {
-    return absl::NotFoundError(absl::StrCat("'", name_or_path,
-                                            "' is neither a built-in profile (",
+    return absl::NotFoundError(absl::StrCat("'", name_or_path, "' is neither a built-in profile (",
                                             absl::StrJoin(BuiltinProfileNames(), ", "),
                                             ") nor a readable profile file"));
   }
@@ -251,8 +247,8 @@ std::string Profile::ToText() const {
   for (int i = 0; i < kRoadClassCount; ++i) {
     const ClassRule& r = classes[static_cast<size_t>(i)];
     if (!r.included) continue;
-    absl::StrAppend(&out, "class ", RoadClassName(static_cast<RoadClass>(i)), " speed ",
-                    r.default_speed_kmh, " max ", r.max_speed_kmh);
+    absl::StrAppend(&out, "class ", RoadClassName(static_cast<RoadClass>(i)), " speed ", r.default_speed_kmh, " max ",
+                    r.max_speed_kmh);
     if (!r.speed_choices_kmh.empty()) {
       absl::StrAppend(&out, " choices ", absl::StrJoin(r.speed_choices_kmh, " "));
     }
@@ -270,8 +266,7 @@ MaxspeedValue ParseMaxspeed(absl::string_view value) {
   for (absl::string_view part : absl::StrSplit(value, ';', absl::SkipWhitespace())) {
     MaxspeedValue v = ParseSingleMaxspeed(part);
     if (v.kind == Kind::kInvalid) return v;
-    if (!seen_any || (v.kind == Kind::kSpeed &&
-                      (lowest.kind != Kind::kSpeed || v.kmh < lowest.kmh))) {
+    if (!seen_any || (v.kind == Kind::kSpeed && (lowest.kind != Kind::kSpeed || v.kmh < lowest.kmh))) {
       lowest = v;
     }
     seen_any = true;
@@ -279,8 +274,7 @@ MaxspeedValue ParseMaxspeed(absl::string_view value) {
   return lowest;
 }
 
-double ResolveSpeedKmh(const Profile& profile, RoadClass c, absl::string_view maxspeed,
-                       bool* invalid) {
+double ResolveSpeedKmh(const Profile& profile, RoadClass c, absl::string_view maxspeed, bool* invalid) {
   const Profile::ClassRule& rule = profile.rule(c);
   const MaxspeedValue v = ParseMaxspeed(maxspeed);
   if (invalid) *invalid = v.kind == MaxspeedValue::Kind::kInvalid;

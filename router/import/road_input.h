@@ -34,8 +34,8 @@ struct RoadInput {
   std::vector<Way> ways;
 
   // Per-import statistics for the summary.
-  int64_t ways_read = 0;      // ways (or GraphML edges) seen in the source
-  int64_t ways_skipped = 0;   // filtered out by the profile or unusable
+  int64_t ways_read = 0;     // ways (or GraphML edges) seen in the source
+  int64_t ways_skipped = 0;  // filtered out by the profile or unusable
   ImportIssues issues;
 
   uint32_t AddNode(LatLon p) {

@@ -48,8 +48,7 @@ std::string Describe(std::string_view what, std::string_view cell, const char* e
 }
 
 // Why a position is unusable, or nullopt when `position` was set.
-std::optional<std::string> ReadPosition(std::string_view lat_cell, std::string_view lon_cell,
-                                        LatLon& position) {
+std::optional<std::string> ReadPosition(std::string_view lat_cell, std::string_view lon_cell, LatLon& position) {
   const CsvNumber lat = ParseCsvNumber(lat_cell);
   if (lat.error != nullptr) return Describe("latitude", lat_cell, lat.error);
   const CsvNumber lon = ParseCsvNumber(lon_cell);
@@ -67,13 +66,9 @@ std::optional<std::string> ReadPosition(std::string_view lat_cell, std::string_v
   return std::nullopt;
 }
 
-std::string LineIssue(int64_t line, std::string_view what) {
-  return Cat("line ", line, ": ", what);
-}
+std::string LineIssue(int64_t line, std::string_view what) { return Cat("line ", line, ": ", what); }
 
-std::string FieldCountIssue(size_t got, size_t want) {
-  return Cat(got, " fields where the header has ", want);
-}
+std::string FieldCountIssue(size_t got, size_t want) { return Cat(got, " fields where the header has ", want); }
 
 // BNetzA exports use ';', but a re-export through another tool may well use ','.
 char SniffDelimiter(std::string_view header_line) {
@@ -126,8 +121,7 @@ absl::StatusOr<BnetzaColumns> FindBnetzaColumns(const std::vector<std::string>& 
     missing.push_back("\"P1 [kW]\"..\"P4 [kW]\" or \"Anschlussleistung\"");
   }
   if (!missing.empty()) {
-    return absl::InvalidArgumentError(
-        Cat("BNetzA CSV: missing column ", absl::StrJoin(missing, ", ")));
+    return absl::InvalidArgumentError(Cat("BNetzA CSV: missing column ", absl::StrJoin(missing, ", ")));
   }
   // Exact, because "Postleitzahl" alone (2022) is a prefix of the 2019 name.
   c.place = FindCsvColumn(header, "Ort");
@@ -146,20 +140,17 @@ BnetzaType ClassifyType(std::string_view cell) {
 
 // `type` is known here, so "not fast" means normal.
 bool TypeWanted(StationFilter::Type wanted, BnetzaType type) {
-  return wanted == StationFilter::Type::kAll ||
-         (wanted == StationFilter::Type::kFast) == (type == BnetzaType::kFast);
+  return wanted == StationFilter::Type::kAll || (wanted == StationFilter::Type::kFast) == (type == BnetzaType::kFast);
 }
 
 // A bad count still stands for a real charger, so it counts as one point rather than dropping
 // the row.
 uint32_t ReadPointCount(std::string_view cell, int64_t line, ImportIssues& issues) {
   const CsvNumber n = ParseCsvNumber(cell);
-  if (n.error == nullptr && n.value >= 1 && n.value <= kMaxPointsPerRow &&
-      n.value == std::floor(n.value)) {
+  if (n.error == nullptr && n.value >= 1 && n.value <= kMaxPointsPerRow && n.value == std::floor(n.value)) {
     return static_cast<uint32_t>(n.value);
   }
-  issues.Add(LineIssue(
-      line, Cat(Describe("\"Anzahl Ladepunkte\"", cell, "is not a count >= 1"), "; counted as 1")));
+  issues.Add(LineIssue(line, Cat(Describe("\"Anzahl Ladepunkte\"", cell, "is not a count >= 1"), "; counted as 1")));
   return 1;
 }
 
@@ -167,15 +158,15 @@ uint32_t ReadPointCount(std::string_view cell, int64_t line, ImportIssues& issue
 // "Anschlussleistung", which is the whole device's connection power (the sum over its points)
 // and so overstates a single point. Decided per row, so that a row without P values still
 // contributes to its group.
-double ReadRowKw(const std::vector<std::string>& fields, const std::vector<std::string>& header,
-                 const BnetzaColumns& c, int64_t line, ImportIssues& issues) {
+double ReadRowKw(const std::vector<std::string>& fields, const std::vector<std::string>& header, const BnetzaColumns& c,
+                 int64_t line, ImportIssues& issues) {
   auto read = [&](size_t column) -> std::optional<double> {
     if (TrimCsvField(fields[column]).empty()) return std::nullopt;  // unused charge point
     const CsvNumber n = ParseCsvNumber(fields[column]);
     if (n.error == nullptr && n.value > 0) return n.value;
-    issues.Add(LineIssue(line, Cat(Describe(Cat("\"", header[column], "\""), fields[column],
-                                            n.error ? n.error : "is not > 0"),
-                                   "; ignored")));
+    issues.Add(LineIssue(
+        line,
+        Cat(Describe(Cat("\"", header[column], "\""), fields[column], n.error ? n.error : "is not > 0"), "; ignored")));
     return std::nullopt;
   };
   std::optional<double> best;
@@ -187,8 +178,7 @@ double ReadRowKw(const std::vector<std::string>& fields, const std::vector<std::
 }
 
 // After grouping, because a site is chosen for its best charger; its slower points still count.
-void DropBelowMinKw(double min_kw, const std::vector<int64_t>& rows_per_station,
-                    StationImport& out) {
+void DropBelowMinKw(double min_kw, const std::vector<int64_t>& rows_per_station, StationImport& out) {
   size_t kept = 0;
   for (size_t i = 0; i < out.stations.size(); ++i) {
     if (out.stations[i].max_kw < min_kw) {
@@ -222,8 +212,7 @@ bool LooksLikeBnetza(std::string_view first_line) {
          first_line.find("Ladepunkte") != std::string_view::npos;
 }
 
-absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text,
-                                              const StationFilter& filter) {
+absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text, const StationFilter& filter) {
   CsvReader reader(csv_text, SniffDelimiter(FirstLine(csv_text)));
   absl::StatusOr<std::vector<std::string>> header_or = ReadHeader(reader, "BNetzA CSV");
   if (!header_or.ok()) return header_or.status();
@@ -257,8 +246,7 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text,
     // The type filter comes first: a row the caller does not want is not worth a complaint.
     const BnetzaType type = ClassifyType(f[c.type]);
     if (type == BnetzaType::kUnknown) {
-      reject(Describe(Cat("\"", header[c.type], "\""), f[c.type],
-                      "is neither Normal- nor Schnellladeeinrichtung"));
+      reject(Describe(Cat("\"", header[c.type], "\""), f[c.type], "is neither Normal- nor Schnellladeeinrichtung"));
       continue;
     }
     if (!TypeWanted(filter.type, type)) {
@@ -274,17 +262,16 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text,
     const double kw = ReadRowKw(f, header, c, record.line, out.issues);
 
     const std::string_view operator_name = TrimCsvField(f[c.operator_name]);
-    const auto [it, inserted] = station_of.try_emplace(
-        GroupKey{std::lround(position.lat * kSiteResolution), std::lround(position.lon * kSiteResolution),
-                 std::string(operator_name)},
-        out.stations.size());
+    const auto [it, inserted] =
+        station_of.try_emplace(GroupKey{std::lround(position.lat * kSiteResolution),
+                                        std::lround(position.lon * kSiteResolution), std::string(operator_name)},
+                               out.stations.size());
     if (inserted) {
       StationInput& s = out.stations.emplace_back();
       s.source_id = Cat("bnetza:", record.line);
       s.operator_name = std::string(operator_name);
       const std::string_view place = c.place ? TrimCsvField(f[*c.place]) : std::string_view();
-      s.name = operator_name.empty() || place.empty() ? Cat(operator_name, place)
-                                                      : Cat(operator_name, ", ", place);
+      s.name = operator_name.empty() || place.empty() ? Cat(operator_name, place) : Cat(operator_name, ", ", place);
       s.position = position;
       s.points = 0;
       rows_per_station.push_back(0);
@@ -299,8 +286,7 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text,
   return out;
 }
 
-absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text,
-                                               const StationFilter& filter) {
+absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text, const StationFilter& filter) {
   CsvReader reader(csv_text, ',');
   absl::StatusOr<std::vector<std::string>> header_or =
       ReadHeader(reader, Cat("station CSV (header \"", kOurHeader, "\")"));
@@ -318,9 +304,8 @@ absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text,
     }
   }
   if (!missing.empty()) {
-    return absl::InvalidArgumentError(Cat("station CSV: missing column ",
-                                          absl::StrJoin(missing, ", "), " (header must have \"",
-                                          kOurHeader, "\", in any order)"));
+    return absl::InvalidArgumentError(Cat("station CSV: missing column ", absl::StrJoin(missing, ", "),
+                                          " (header must have \"", kOurHeader, "\", in any order)"));
   }
 
   StationImport out;
@@ -375,8 +360,7 @@ absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text,
   return out;
 }
 
-absl::StatusOr<StationImport> ImportStationsFile(const std::string& path,
-                                                 const StationFilter& filter) {
+absl::StatusOr<StationImport> ImportStationsFile(const std::string& path, const StationFilter& filter) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     return absl::NotFoundError(Cat("cannot read station file '", path, "': it is a directory"));
@@ -396,10 +380,9 @@ absl::StatusOr<StationImport> ImportStationsFile(const std::string& path,
   } else if (HasLatLonColumns(first_line)) {
     result = ImportStationCsv(text, filter);
   } else {
-    return absl::InvalidArgumentError(Cat("unknown station file format in '", path, "': expected ",
-                                          kBnetzaHeaderHint, " or our header \"", kOurHeader,
-                                          "\"; the first line is '", first_line.substr(0, 120),
-                                          first_line.size() > 120 ? "..." : "", "'"));
+    return absl::InvalidArgumentError(Cat("unknown station file format in '", path, "': expected ", kBnetzaHeaderHint,
+                                          " or our header \"", kOurHeader, "\"; the first line is '",
+                                          first_line.substr(0, 120), first_line.size() > 120 ? "..." : "", "'"));
   }
   if (!result.ok()) return WithPath(result.status(), path);
   return result;

@@ -10,8 +10,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSecondsPerHour = 3600.0;
 // u(soc) = kLowVolts + kVoltSlope * soc below the switch.
-constexpr double kVoltSlope =
-    (ChargingModel::kHighVolts - ChargingModel::kLowVolts) / ChargingModel::kPhaseSwitchSoc;
+constexpr double kVoltSlope = (ChargingModel::kHighVolts - ChargingModel::kLowVolts) / ChargingModel::kPhaseSwitchSoc;
 
 // One phase of the per-second recurrence: each second soc += alpha + beta * soc.
 //   CP:  alpha = k, beta = 0                       (p = p_max)
@@ -170,8 +169,8 @@ double ReferenceSecondsToCharge(const ChargingModel& model, double soc_from, dou
   double t = 0;
   while (true) {
     // kW * s / (s/h * kWh) = SOC gained in this second.
-    const double gain = model.PowerAt(soc, station_kw) * ChargingModel::kStepSeconds /
-                        (kSecondsPerHour * model.battery_kwh());
+    const double gain =
+        model.PowerAt(soc, station_kw) * ChargingModel::kStepSeconds / (kSecondsPerHour * model.battery_kwh());
     if (soc + gain >= target) return t + (target - soc) / gain * ChargingModel::kStepSeconds;
     soc += gain;
     t += ChargingModel::kStepSeconds;
@@ -185,8 +184,8 @@ double ReferenceSocAfter(const ChargingModel& model, double soc_from, double sec
   if (!(seconds > 0) || !(p_max > 0) || !std::isfinite(p_max)) return soc;
   double left = seconds;
   while (left > 0 && soc < model.end_soc()) {
-    const double gain = model.PowerAt(soc, station_kw) * ChargingModel::kStepSeconds /
-                        (kSecondsPerHour * model.battery_kwh());
+    const double gain =
+        model.PowerAt(soc, station_kw) * ChargingModel::kStepSeconds / (kSecondsPerHour * model.battery_kwh());
     const double fraction = std::min(left, ChargingModel::kStepSeconds) / ChargingModel::kStepSeconds;
     soc = std::min(soc + fraction * gain, model.end_soc());
     left -= ChargingModel::kStepSeconds;

@@ -128,8 +128,8 @@ class ChargingCurve {
   double end_soc_ = 0;
   bool can_charge_ = false;
   double full_rate_ = 0;  // SOC per second at p_max
-  ChargingPhase first_;  // below the switch: CP or CC
-  ChargingPhase cv_;     // from the switch on
+  ChargingPhase first_;   // below the switch: CP or CC
+  ChargingPhase cv_;      // from the switch on
 };
 
 // The reference: the paper's per-second loop, written out step by step from PowerAt (slow: one

@@ -27,8 +27,7 @@ class PaperEnergyModel final : public EnergyModel {
   explicit PaperEnergyModel(Coefficients c) : c_(c) {}
 
   double KwhPerKm(double speed_kmh) const override {
-    return c_.constant_kwh_per_km + speed_kmh * speed_kmh / c_.drag_divisor +
-           c_.speed_numerator / speed_kmh;
+    return c_.constant_kwh_per_km + speed_kmh * speed_kmh / c_.drag_divisor + c_.speed_numerator / speed_kmh;
   }
   std::string Describe() const override;
   const Coefficients& coefficients() const { return c_; }

@@ -26,8 +26,8 @@ const std::vector<VehiclePreset>& Catalogue() {
 }
 
 absl::Status Bad(const Vehicle& v, absl::string_view field, double value, absl::string_view want) {
-  return absl::InvalidArgumentError(absl::StrFormat("vehicle '%s': %s must be %s, got %g", v.name,
-                                                    std::string(field), std::string(want), value));
+  return absl::InvalidArgumentError(
+      absl::StrFormat("vehicle '%s': %s must be %s, got %g", v.name, std::string(field), std::string(want), value));
 }
 
 bool InUnitInterval(double x) { return x >= 0.0 && x <= 1.0; }  // false for NaN
@@ -48,8 +48,7 @@ absl::StatusOr<ChargingProtocol> ParseChargingProtocol(absl::string_view name) {
   const std::string lower = absl::AsciiStrToLower(name);
   if (lower == "cp-cv" || lower == "cpcv") return ChargingProtocol::kCpCv;
   if (lower == "cc-cv" || lower == "cccv") return ChargingProtocol::kCcCv;
-  return absl::InvalidArgumentError(
-      absl::StrCat("unknown charging protocol '", name, "' (want cp-cv or cc-cv)"));
+  return absl::InvalidArgumentError(absl::StrCat("unknown charging protocol '", name, "' (want cp-cv or cc-cv)"));
 }
 
 absl::Status ValidateVehicle(const Vehicle& v) {
@@ -103,8 +102,8 @@ absl::StatusOr<Vehicle> VehicleFromPreset(absl::string_view name) {
       return v;
     }
   }
-  return absl::NotFoundError(absl::StrCat("unknown vehicle preset '", name, "' (known: ",
-                                          absl::StrJoin(VehiclePresetNames(), ", "), ")"));
+  return absl::NotFoundError(
+      absl::StrCat("unknown vehicle preset '", name, "' (known: ", absl::StrJoin(VehiclePresetNames(), ", "), ")"));
 }
 
 Vehicle GenericVehicle(double battery_kwh) {

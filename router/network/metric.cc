@@ -6,9 +6,8 @@ uint32_t BestAlternative(const RoadNetworkView& n, uint32_t arc, Metric metric) 
   const uint32_t first = n.first_alternative[arc], last = n.first_alternative[arc + 1];
   uint32_t best = first;
   for (uint32_t k = first + 1; k < last; ++k) {
-    const bool better = metric == Metric::kTime
-                            ? n.alternative_time_ms[k] < n.alternative_time_ms[best]
-                            : n.alternative_energy_mwh[k] < n.alternative_energy_mwh[best];
+    const bool better = metric == Metric::kTime ? n.alternative_time_ms[k] < n.alternative_time_ms[best]
+                                                : n.alternative_energy_mwh[k] < n.alternative_energy_mwh[best];
     if (better) best = k;
   }
   return best;

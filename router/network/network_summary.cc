@@ -1,10 +1,10 @@
-#include "absl/strings/string_view.h"
 #include "router/network/network_summary.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_format.h"
+#include "absl/strings/string_view.h"
 
 namespace evr {
 
@@ -21,8 +21,7 @@ NetworkFigures ComputeFigures(const RoadNetworkView& n) {
       const uint32_t w = n.head[a];
       bool twin = false;
       for (uint32_t b = n.first_out[w]; b < n.first_out[w + 1] && !twin; ++b) {
-        twin = n.head[b] == v && n.road_class[b] == n.road_class[a] &&
-               std::abs(n.length_m[b] - n.length_m[a]) < 0.01f;
+        twin = n.head[b] == v && n.road_class[b] == n.road_class[a] && std::abs(n.length_m[b] - n.length_m[a]) < 0.01f;
       }
       f.km_by_class[static_cast<size_t>(Index(n.road_class[a]))] +=
           (twin ? 0.5 : 1.0) * static_cast<double>(n.length_m[a]) / 1000.0;
@@ -58,8 +57,8 @@ std::string FormatFigures(const NetworkFigures& f) {
   absl::StrAppendFormat(&out,
                         "station power kW <50: %u\nstation power kW 50-99: %u\nstation power kW 100-149: %u\n"
                         "station power kW 150-299: %u\nstation power kW >=300: %u\n",
-                        f.stations_by_power[0], f.stations_by_power[1], f.stations_by_power[2],
-                        f.stations_by_power[3], f.stations_by_power[4]);
+                        f.stations_by_power[0], f.stations_by_power[1], f.stations_by_power[2], f.stations_by_power[3],
+                        f.stations_by_power[4]);
   if (f.stations > 0) absl::StrAppendFormat(&out, "station max snap m: %.0f\n", f.max_snap_m);
   return out;
 }

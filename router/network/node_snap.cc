@@ -38,13 +38,13 @@ uint64_t NodeSnapper::Key(int64_t x, int64_t y) {
 
 absl::StatusOr<NodeSnapper::Result> NodeSnapper::Snap(LatLon p, double max_distance_m) const {
   if (!IsValidLatLon(p)) {
-    return absl::InvalidArgumentError(absl::StrFormat("coordinate (%g, %g) is not a valid latitude/longitude", p.lat, p.lon));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("coordinate (%g, %g) is not a valid latitude/longitude", p.lat, p.lon));
   }
   const int64_t cx = CellX(p.lon), cy = CellY(p.lat);
   // A cell's east-west extent on the ground shrinks with cos(latitude); at a latitude other than
   // the network's mean it can be narrower than cell_deg_ suggests.
-  const double cell_m =
-      cell_deg_ * kMetresPerDegree * std::min(1.0, std::cos(p.lat * std::numbers::pi / 180) / kx_);
+  const double cell_m = cell_deg_ * kMetresPerDegree * std::min(1.0, std::cos(p.lat * std::numbers::pi / 180) / kx_);
   Result best{0, INFINITY};
   // Rings of cells outwards; a node in ring r is at least (r - 1) cells away, so stop once that
   // exceeds the best distance found or the limit.
@@ -64,7 +64,8 @@ absl::StatusOr<NodeSnapper::Result> NodeSnapper::Snap(LatLon p, double max_dista
     }
   }
   if (!(best.distance_m <= max_distance_m)) {
-    return absl::NotFoundError(absl::StrFormat("no road within %.1f km of (%.6f, %.6f)", max_distance_m / 1000, p.lat, p.lon));
+    return absl::NotFoundError(
+        absl::StrFormat("no road within %.1f km of (%.6f, %.6f)", max_distance_m / 1000, p.lat, p.lon));
   }
   return best;
 }

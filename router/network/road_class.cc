@@ -1,12 +1,13 @@
-#include "absl/strings/string_view.h"
 #include "router/network/road_class.h"
+
+#include "absl/strings/string_view.h"
 
 namespace evr {
 namespace {
 constexpr std::array<absl::string_view, kRoadClassCount> kNames = {
-    "motorway",  "motorway_link", "trunk",         "trunk_link",   "primary",
-    "primary_link", "secondary",  "secondary_link", "tertiary",    "tertiary_link",
-    "unclassified", "residential", "living_street", "service",     "station_access"};
+    "motorway",     "motorway_link", "trunk",          "trunk_link", "primary",
+    "primary_link", "secondary",     "secondary_link", "tertiary",   "tertiary_link",
+    "unclassified", "residential",   "living_street",  "service",    "station_access"};
 }  // namespace
 
 absl::string_view RoadClassName(RoadClass c) { return kNames[static_cast<size_t>(Index(c))]; }

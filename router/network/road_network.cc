@@ -1,10 +1,10 @@
-#include "absl/strings/string_view.h"
 #include "router/network/road_network.h"
 
 #include <cmath>
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 
 namespace evr {
 
@@ -45,8 +45,7 @@ RoadNetworkView View(const RoadNetwork& n) {
 
 namespace {
 
-std::string CheckOffsets(absl::string_view name, std::span<const uint32_t> offsets, size_t count,
-                         size_t target_size) {
+std::string CheckOffsets(absl::string_view name, std::span<const uint32_t> offsets, size_t count, size_t target_size) {
   if (offsets.size() != count + 1) {
     return absl::StrCat(name, " has ", offsets.size(), " entries, expected ", count + 1);
   }
@@ -82,8 +81,7 @@ std::string CheckNetwork(const RoadNetworkView& n) {
   if (n.alternative_energy_mwh.size() != alts || n.alternative_speed_kmh.size() != alts) {
     return "alternative arrays differ in size";
   }
-  if (std::string e = CheckOffsets("first_geometry", n.first_geometry, arcs, n.geometry.size());
-      !e.empty()) {
+  if (std::string e = CheckOffsets("first_geometry", n.first_geometry, arcs, n.geometry.size()); !e.empty()) {
     return e;
   }
   for (size_t a = 0; a < arcs; ++a) {
@@ -96,8 +94,7 @@ std::string CheckNetwork(const RoadNetworkView& n) {
       return absl::StrCat("arc ", a, " has no alternative");
     }
     const uint32_t first = n.first_alternative[a];
-    if (n.alternative_time_ms[first] != n.time_ms[a] ||
-        n.alternative_energy_mwh[first] != n.energy_mwh[a]) {
+    if (n.alternative_time_ms[first] != n.time_ms[a] || n.alternative_energy_mwh[first] != n.energy_mwh[a]) {
       return absl::StrCat("arc ", a, ": alternative 0 differs from the free-flow weights");
     }
   }

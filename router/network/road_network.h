@@ -34,9 +34,7 @@ struct StringTableView {
   std::span<const char> chars;
 
   size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
-  absl::string_view operator[](size_t i) const {
-    return {chars.data() + offsets[i], offsets[i + 1] - offsets[i]};
-  }
+  absl::string_view operator[](size_t i) const { return {chars.data() + offsets[i], offsets[i + 1] - offsets[i]}; }
 };
 
 // The prepared road network, RoutingKit's layout: CSR adjacency (`first_out` has node_count + 1
@@ -52,8 +50,8 @@ struct RoadNetwork {
   std::vector<float> length_m;
   std::vector<float> speed_kmh;  // free flow
   std::vector<RoadClass> road_class;
-  std::vector<TimeMs> time_ms;          // at free-flow speed (= alternative 0)
-  std::vector<EnergyMwh> energy_mwh;    // at free-flow speed (= alternative 0)
+  std::vector<TimeMs> time_ms;              // at free-flow speed (= alternative 0)
+  std::vector<EnergyMwh> energy_mwh;        // at free-flow speed (= alternative 0)
   std::vector<uint32_t> first_alternative;  // arc_count + 1
   std::vector<float> alternative_speed_kmh;
   std::vector<TimeMs> alternative_time_ms;

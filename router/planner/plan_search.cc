@@ -351,9 +351,14 @@ double Planner::PlanSearch::ChargeTarget(const Expansion& e, uint32_t w, double 
   if (target > e.max_soc + kSocSlack) return std::numeric_limits<double>::quiet_NaN();
   if (!e.at_station) return std::min(target, e.max_soc);  // no charging here; the slack stays
   switch (request_.strategy) {
-    case Strategy::kMinCharge: break;
-    case Strategy::kCharge80: target = std::max(target, 0.8); break;
-    case Strategy::kFullCharge: target = std::max(target, car_.end_soc); break;
+    case Strategy::kMinCharge:
+      break;
+    case Strategy::kCharge80:
+      target = std::max(target, 0.8);
+      break;
+    case Strategy::kFullCharge:
+      target = std::max(target, car_.end_soc);
+      break;
     case Strategy::kAdaptive:
     case Strategy::kFastest:
     case Strategy::kEconomic:
@@ -509,8 +514,8 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
 
 // The origin's or destination's trees for at least `budget_mwh`; false (interrupted_ set) when
 // the interrupt stopped their search.
-bool Planner::PlanSearch::MakeTrees(std::vector<SearchTree>& trees, std::optional<uint64_t>& made_budget,
-                                    bool forward, uint32_t node, uint64_t budget_mwh) {
+bool Planner::PlanSearch::MakeTrees(std::vector<SearchTree>& trees, std::optional<uint64_t>& made_budget, bool forward,
+                                    uint32_t node, uint64_t budget_mwh) {
   if (made_budget.has_value() && *made_budget >= budget_mwh) return true;
   // A larger budget's trees hold every route of a smaller one; CombineTrees cuts at the budget.
   ParetoRouter& router = planner_.router_;

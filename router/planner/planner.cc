@@ -17,18 +17,27 @@ void ZeroOracle::ExpectedWait(std::span<const WaitQuery> queries, std::span<doub
 
 const char* StrategyName(Strategy strategy) {
   switch (strategy) {
-    case Strategy::kAdaptive: return "adaptive";
-    case Strategy::kMinCharge: return "min-charge";
-    case Strategy::kCharge80: return "charge-80";
-    case Strategy::kFullCharge: return "full-charge";
-    case Strategy::kFastest: return "fastest";
-    case Strategy::kEconomic: return "economic";
+    case Strategy::kAdaptive:
+      return "adaptive";
+    case Strategy::kMinCharge:
+      return "min-charge";
+    case Strategy::kCharge80:
+      return "charge-80";
+    case Strategy::kFullCharge:
+      return "full-charge";
+    case Strategy::kFastest:
+      return "fastest";
+    case Strategy::kEconomic:
+      return "economic";
   }
   return "unknown";
 }
 
 Planner::Planner(const RoutingData& data, std::shared_ptr<const StationDistances> distances)
-    : data_(data), router_(data), ch_time_(data.ch_time), ch_energy_(data.ch_energy),
+    : data_(data),
+      router_(data),
+      ch_time_(data.ch_time),
+      ch_energy_(data.ch_energy),
       station_nodes_(data.network.station_node.begin(), data.network.station_node.end()),
       distances_(distances != nullptr && distances->station_count() == data.network.station_count()
                      ? std::move(distances)
@@ -102,8 +111,8 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
   const uint32_t node_count = data_.network.node_count();
   if (request.origin >= node_count || request.destination >= node_count) {
     return absl::InvalidArgumentError(absl::StrCat("plan: origin ", request.origin, " or destination ",
-                                                   request.destination, " is not a node (the network has ",
-                                                   node_count, ")"));
+                                                   request.destination, " is not a node (the network has ", node_count,
+                                                   ")"));
   }
   const uint32_t station_count = data_.network.station_count();
   if (request.origin_station.has_value() && *request.origin_station >= station_count) {

@@ -11,14 +11,14 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "router/model/charging_model.h"
-#include "router/search/contraction_hierarchy.h"
 #include "router/base/interrupt.h"
-#include "router/search/pareto_router.h"
-#include "router/planner/planner_open_list.h"
-#include "router/search/routing_data.h"
-#include "router/planner/station_distances.h"
+#include "router/model/charging_model.h"
 #include "router/model/vehicle.h"
+#include "router/planner/planner_open_list.h"
+#include "router/planner/station_distances.h"
+#include "router/search/contraction_hierarchy.h"
+#include "router/search/pareto_router.h"
+#include "router/search/routing_data.h"
 
 namespace evr {
 
@@ -88,8 +88,8 @@ struct PlanRequest {
 struct PlanLeg {
   uint32_t from_node = 0;
   uint32_t to_node = 0;
-  Cost cost;           // of the chosen Pareto route
-  uint32_t level = 0;  // its speed level
+  Cost cost;                    // of the chosen Pareto route
+  uint32_t level = 0;           // its speed level
   std::vector<PathStep> steps;  // only with PlanRequest::with_paths
   double departure_s = 0;
   double arrival_s = 0;
@@ -108,11 +108,11 @@ struct PlanStop {
 };
 
 struct PlanStats {
-  uint64_t expanded = 0;         // A* nodes taken from the open list
-  uint64_t pareto_queries = 0;   // Pareto route sets computed
+  uint64_t expanded = 0;           // A* nodes taken from the open list
+  uint64_t pareto_queries = 0;     // Pareto route sets computed
   uint64_t exact_evaluations = 0;  // edges weighed on their Pareto sets
   uint64_t routes_considered = 0;  // weighed with the charging model
-  uint64_t oracle_queries = 0;   // single (station, time) questions asked
+  uint64_t oracle_queries = 0;     // single (station, time) questions asked
   uint64_t oracle_batches = 0;
 };
 
@@ -167,10 +167,10 @@ class Planner {
   std::shared_ptr<const StationDistances> distances_;
   // Reused between plans.
   PlannerOpenList open_;
-  std::vector<uint64_t> least_energy_, least_time_;                  // per station, of one expansion
-  std::vector<ChargingCurve> curves_;                                // per distinct station power
-  std::vector<double> distinct_kw_;        // station powers, sorted, each once
-  std::vector<uint32_t> station_kw_index_;  // station -> index into distinct_kw_
+  std::vector<uint64_t> least_energy_, least_time_;  // per station, of one expansion
+  std::vector<ChargingCurve> curves_;                // per distinct station power
+  std::vector<double> distinct_kw_;                  // station powers, sorted, each once
+  std::vector<uint32_t> station_kw_index_;           // station -> index into distinct_kw_
 };
 
 }  // namespace evr

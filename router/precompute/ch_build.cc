@@ -1,4 +1,6 @@
 // Contraction: node ordering by lazy-updated priority, witness searches, shortcuts.
+#include "router/precompute/ch_build.h"
+
 #include <algorithm>
 #include <chrono>
 #include <functional>
@@ -6,7 +8,6 @@
 #include <queue>
 
 #include "absl/strings/str_cat.h"
-#include "router/precompute/ch_build.h"
 
 namespace evr {
 namespace {
@@ -64,7 +65,13 @@ class Contractor {
  public:
   Contractor(uint32_t n, std::span<const uint32_t> tails, std::span<const uint32_t> heads,
              std::span<const uint32_t> weights, const ChBuildOptions& options)
-      : n_(n), options_(options), out_(n), in_(n), contracted_(n, 0), deleted_neighbors_(n, 0), level_(n, 0),
+      : n_(n),
+        options_(options),
+        out_(n),
+        in_(n),
+        contracted_(n, 0),
+        deleted_neighbors_(n, 0),
+        level_(n, 0),
         witness_(n) {
     for (uint32_t i = 0; i < tails.size(); ++i) {
       unpack_first_.push_back(i);
@@ -192,7 +199,8 @@ class Contractor {
       if (contracted_[in.other]) continue;
       uint64_t max_dist = 0;
       for (const DynArc& o : outs) {
-        if (o.other != in.other && !contracted_[o.other]) max_dist = std::max<uint64_t>(max_dist, uint64_t{in.weight} + o.weight);
+        if (o.other != in.other && !contracted_[o.other])
+          max_dist = std::max<uint64_t>(max_dist, uint64_t{in.weight} + o.weight);
       }
       if (max_dist == 0) continue;
       witness_.Run(out_, contracted_, in.other, v, max_dist, options_.witness_settle_limit);

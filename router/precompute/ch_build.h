@@ -23,10 +23,10 @@ struct ChBuildStats {
 
 // Builds a CH over the arcs (tails[i] -> heads[i], weights[i]); arc ids in the result refer to
 // these indices. Parallel arcs and self-loops are allowed.
-ChData BuildContractionHierarchy(uint32_t node_count, std::span<const uint32_t> tails,
-                                 std::span<const uint32_t> heads, std::span<const uint32_t> weights,
-                                 const ChBuildOptions& options = {}, ChBuildStats* stats = nullptr,
-                                 const ProgressCallback& progress = {}, absl::string_view phase = "contraction");
+ChData BuildContractionHierarchy(uint32_t node_count, std::span<const uint32_t> tails, std::span<const uint32_t> heads,
+                                 std::span<const uint32_t> weights, const ChBuildOptions& options = {},
+                                 ChBuildStats* stats = nullptr, const ProgressCallback& progress = {},
+                                 absl::string_view phase = "contraction");
 
 }  // namespace evr
 

@@ -1,4 +1,6 @@
 // Bi-criteria contraction with Pareto witness searches; the expensive top stays as the core.
+#include "router/precompute/pareto_ch_build.h"
+
 #include <algorithm>
 #include <chrono>
 #include <functional>
@@ -8,7 +10,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "router/network/metric.h"
-#include "router/precompute/pareto_ch_build.h"
 
 namespace evr {
 namespace {
@@ -25,9 +26,7 @@ class ParetoWitness {
  public:
   explicit ParetoWitness(uint32_t n) : min_energy_(n, 0), version_(n, 0), watch_(n, 0) {}
 
-  void Watch(uint32_t v) {
-    watch_[v] = current_ + 1;
-  }
+  void Watch(uint32_t v) { watch_[v] = current_ + 1; }
   void Run(const std::vector<std::vector<DynArc>>& out, const std::vector<uint8_t>& contracted, uint32_t source,
            uint32_t excluded, Cost bound, uint32_t label_limit) {
     ++current_;
@@ -74,8 +73,14 @@ class ParetoWitness {
 class ParetoContractor {
  public:
   ParetoContractor(const RoadNetworkView& n, const ParetoChBuildOptions& options)
-      : n_(n.node_count()), options_(options), out_(n_), in_(n_), contracted_(n_, 0), deleted_(n_, 0),
-        level_(n_, 0), witness_(n_) {
+      : n_(n.node_count()),
+        options_(options),
+        out_(n_),
+        in_(n_),
+        contracted_(n_, 0),
+        deleted_(n_, 0),
+        level_(n_, 0),
+        witness_(n_) {
     for (uint32_t u = 0; u < n_; ++u) {
       for (uint32_t a = n.first_out[u]; a < n.first_out[u + 1]; ++a) {
         for (uint32_t k = n.first_alternative[a]; k < n.first_alternative[a + 1]; ++k) {
@@ -159,14 +164,15 @@ class ParetoContractor {
     ch.rank = rank;
     ch.order.resize(n_);
     for (uint32_t v = 0; v < n_; ++v) ch.order[rank[v]] = v;
-    auto to_csr = [&](auto& arcs, std::vector<uint32_t>& first, std::vector<uint32_t>& other, std::vector<uint32_t>& time,
-                      std::vector<uint32_t>& energy, std::vector<uint32_t>& arc_id) {
+    auto to_csr = [&](auto& arcs, std::vector<uint32_t>& first, std::vector<uint32_t>& other,
+                      std::vector<uint32_t>& time, std::vector<uint32_t>& energy, std::vector<uint32_t>& arc_id) {
       for (auto& [at, to, cost, a] : arcs) {
         at = rank[at];
         to = rank[to];
       }
       std::sort(arcs.begin(), arcs.end(), [](const auto& x, const auto& y) {
-        return std::tie(std::get<0>(x), std::get<1>(x), std::get<2>(x)) < std::tie(std::get<0>(y), std::get<1>(y), std::get<2>(y));
+        return std::tie(std::get<0>(x), std::get<1>(x), std::get<2>(x)) <
+               std::tie(std::get<0>(y), std::get<1>(y), std::get<2>(y));
       });
       first.assign(n_ + 1, 0);
       for (const auto& [at, to, cost, a] : arcs) {
@@ -201,7 +207,8 @@ class ParetoContractor {
       if (a.other == x && WeaklyDominates(a.cost, c)) return false;
     }
     auto dominated = [&](uint32_t other, const DynArc& a) { return a.other == other && WeaklyDominates(c, a.cost); };
-    const uint64_t removed = static_cast<uint64_t>(std::erase_if(out_[u], [&](const DynArc& a) { return dominated(x, a); }));
+    const uint64_t removed =
+        static_cast<uint64_t>(std::erase_if(out_[u], [&](const DynArc& a) { return dominated(x, a); }));
     std::erase_if(in_[x], [&](const DynArc& a) { return dominated(u, a); });
     out_[u].push_back({x, c, ch_arc});
     in_[x].push_back({u, c, ch_arc});
@@ -236,9 +243,8 @@ class ParetoContractor {
       }
       if (candidates.empty()) continue;
       // Pareto-filter per target, then let the witness search test what is left.
-      std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-        return std::tie(a.to, a.cost) < std::tie(b.to, b.cost);
-      });
+      std::sort(candidates.begin(), candidates.end(),
+                [](const Candidate& a, const Candidate& b) { return std::tie(a.to, a.cost) < std::tie(b.to, b.cost); });
       std::vector<Candidate> kept;
       for (const Candidate& c : candidates) {
         if (!kept.empty() && kept.back().to == c.to && kept.back().cost.energy_mwh <= c.cost.energy_mwh) continue;

@@ -7,12 +7,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "router/network/metric.h"
-#include "router/storage/network_io.h"
 #include "router/network/speed_levels.h"
 #include "router/precompute/ch_build.h"
 #include "router/precompute/pareto_ch_build.h"
 #include "router/precompute/station_table_build.h"
 #include "router/precompute/station_trees_build.h"
+#include "router/storage/network_io.h"
 #include "router/storage/routing_sections.h"
 
 namespace evr {
@@ -68,8 +68,8 @@ void PrecomputeRouting(const RoadNetworkView& network, const std::vector<float>&
     AddParetoChSections(pchs[level], absl::StrCat("pch.", level), writer);
     if (!options.trees) continue;
     const auto start = std::chrono::steady_clock::now();
-    trees.push_back(BuildStationTrees(View(pchs[level]), network.station_node, options.tree_budget_mwh,
-                                      options.threads, progress, absl::StrCat("station trees (level ", level, ")")));
+    trees.push_back(BuildStationTrees(View(pchs[level]), network.station_node, options.tree_budget_mwh, options.threads,
+                                      progress, absl::StrCat("station trees (level ", level, ")")));
     st.trees_seconds += SecondsSince(start);
     st.tree_labels += trees.back().cost.size();
     AddStationTreesSections(trees.back(), absl::StrCat("trees.", level), writer);
@@ -81,16 +81,16 @@ void PrecomputeRouting(const RoadNetworkView& network, const std::vector<float>&
     const StationTableData table = BuildStationTable(views, options.threads, progress);
     st.table_seconds = SecondsSince(start);
     st.table_pairs = table.pair_target.size();
-    st.table_bytes = table.bytes.size() + table.pair_target.size() * 4 + table.first_byte.size() * 8 +
-                     table.first_pair.size() * 4;
+    st.table_bytes =
+        table.bytes.size() + table.pair_target.size() * 4 + table.first_byte.size() * 8 + table.first_pair.size() * 4;
     AddStationTableSections(table, writer);
   }
   if (options.pair_budget_mwh > 0) {
-    const StationPairsData pairs = BuildStationPairs(network, level_caps, options.pair_budget_mwh, options.threads,
-                                                     &st.pairs, progress);
+    const StationPairsData pairs =
+        BuildStationPairs(network, level_caps, options.pair_budget_mwh, options.threads, &st.pairs, progress);
     st.pairs_count = pairs.pair_target.size();
-    st.pairs_bytes = pairs.bytes.size() + pairs.pair_target.size() * 4 + pairs.first_byte.size() * 8 +
-                     pairs.first_pair.size() * 4;
+    st.pairs_bytes =
+        pairs.bytes.size() + pairs.pair_target.size() * 4 + pairs.first_byte.size() * 8 + pairs.first_pair.size() * 4;
     AddStationPairsSections(pairs, writer);
   }
 }

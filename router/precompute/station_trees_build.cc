@@ -19,7 +19,8 @@ StationTreesData BuildStationTrees(const ParetoChView& ch, std::span<const uint3
     ParetoChQuery query(ch);
     for (uint32_t t = next++; t < tree_count; t = next++) {
       const uint32_t node = station_nodes[t % stations];
-      trees[t] = t < stations ? query.ForwardTree(node, energy_budget_mwh) : query.BackwardTree(node, energy_budget_mwh);
+      trees[t] =
+          t < stations ? query.ForwardTree(node, energy_budget_mwh) : query.BackwardTree(node, energy_budget_mwh);
       if (progress && ++done % 64 == 0) {
         // Read the count under the lock, so that reports from both workers never go backwards.
         std::lock_guard<std::mutex> lock(progress_mutex);

@@ -27,8 +27,12 @@ class Pipeline {
   absl::Status Run();
 
  private:
-  void Info(const std::string& m) const { if (log_) log_(false, m); }
-  void Warn(const std::string& m) const { if (log_) log_(true, m); }
+  void Info(const std::string& m) const {
+    if (log_) log_(false, m);
+  }
+  void Warn(const std::string& m) const {
+    if (log_) log_(true, m);
+  }
   void LogIssues(const std::string& source, const ImportIssues& issues) const;
   absl::Status Fingerprint(absl::string_view role, const std::string& path);
   absl::Status ImportRoads();
@@ -74,8 +78,8 @@ absl::Status Pipeline::ImportRoads() {
     } else if (absl::EndsWith(path, ".graphml")) {
       status = ImportGraphMlFile(path, profile_, &roads_);
     } else {
-      status = absl::InvalidArgumentError(absl::StrCat(
-          path, ": unknown road file format (expected .osm.pbf, .osm, .osm.gz, .osm.bz2 or .graphml)"));
+      status = absl::InvalidArgumentError(
+          absl::StrCat(path, ": unknown road file format (expected .osm.pbf, .osm, .osm.gz, .osm.bz2 or .graphml)"));
     }
     if (!status.ok()) return status;
     const int64_t kept = roads_.ways_read - roads_.ways_skipped - kept_before;
@@ -136,21 +140,19 @@ absl::Status Pipeline::Precompute(const RoadNetwork& network, DataSetWriter* wri
   }
   RoutingPrecomputeStats routing;
   PrecomputeRouting(View(network), level_caps, o_.routing, writer, &routing, progress_);
-  Info(absl::StrFormat("CH time: %d shortcuts in %.2f s; CH energy: %d shortcuts in %.2f s",
-                       routing.ch_time.shortcuts, routing.ch_time.seconds, routing.ch_energy.shortcuts,
-                       routing.ch_energy.seconds));
+  Info(absl::StrFormat("CH time: %d shortcuts in %.2f s; CH energy: %d shortcuts in %.2f s", routing.ch_time.shortcuts,
+                       routing.ch_time.seconds, routing.ch_energy.shortcuts, routing.ch_energy.seconds));
   for (size_t level = 0; level < routing.pareto_ch.size(); ++level) {
     const ParetoChBuildStats& ps = routing.pareto_ch[level];
-    Info(absl::StrFormat("Pareto CH level %d (%g km/h cap): %d shortcut labels, core %d nodes / %d arcs, %.2f s",
-                         level, level_caps[level], ps.shortcut_labels, ps.core_nodes, ps.core_arcs, ps.seconds));
+    Info(absl::StrFormat("Pareto CH level %d (%g km/h cap): %d shortcut labels, core %d nodes / %d arcs, %.2f s", level,
+                         level_caps[level], ps.shortcut_labels, ps.core_nodes, ps.core_arcs, ps.seconds));
   }
   if (o_.routing.trees) {
-    const double per_pair = routing.table_pairs ? static_cast<double>(routing.table_bytes) /
-                                                      static_cast<double>(routing.table_pairs)
-                                                : 0.0;
+    const double per_pair =
+        routing.table_pairs ? static_cast<double>(routing.table_bytes) / static_cast<double>(routing.table_pairs) : 0.0;
     Info(absl::StrFormat("station trees: %d labels in %.2f s; table: %d pairs, %d bytes (%.1f B per pair) in %.2f s",
-                         routing.tree_labels, routing.trees_seconds, routing.table_pairs, routing.table_bytes,
-                         per_pair, routing.table_seconds));
+                         routing.tree_labels, routing.trees_seconds, routing.table_pairs, routing.table_bytes, per_pair,
+                         routing.table_seconds));
   }
   if (o_.routing.pair_budget_mwh > 0) {
     Info(absl::StrFormat("station pairs (%.0f kWh): %d labels swept, %d pairs, %d points, %d bytes in %.2f s",
@@ -164,9 +166,9 @@ absl::Status Pipeline::Run() {
   absl::StatusOr<Profile> profile = LoadProfile(o_.profile);
   if (!profile.ok()) return profile.status();
   profile_ = *std::move(profile);
-  fingerprint_text_ = absl::StrCat("format ", kDataSetFormatVersion, "\n", profile_.ToText(), "max_snap_km ",
-                                   o_.max_snap_km, "\nstation_type ", static_cast<int>(o_.filter.type), "\nmin_kw ",
-                                   o_.filter.min_kw, "\n");
+  fingerprint_text_ =
+      absl::StrCat("format ", kDataSetFormatVersion, "\n", profile_.ToText(), "max_snap_km ", o_.max_snap_km,
+                   "\nstation_type ", static_cast<int>(o_.filter.type), "\nmin_kw ", o_.filter.min_kw, "\n");
   if (absl::Status s = ImportRoads(); !s.ok()) return s;
   if (absl::Status s = ImportStations(); !s.ok()) return s;
 

@@ -109,8 +109,7 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, 
       for (uint32_t k = n.first_alternative[a]; k < n.first_alternative[a + 1]; ++k) {
         const Cost c{label.cost.time_ms + n.alternative_time_ms[k], e + n.alternative_energy_mwh[k]};
         const uint64_t f_energy = c.energy_mwh + h_energy[w];
-        if (c.energy_mwh >= settled_energy_[w] || f_energy >= settled_energy_[target] ||
-            f_energy > energy_budget_mwh) {
+        if (c.energy_mwh >= settled_energy_[w] || f_energy >= settled_energy_[target] || f_energy > energy_budget_mwh) {
           continue;
         }
         labels_.push_back({c, w, top.label, {a, k}});

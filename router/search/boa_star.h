@@ -7,7 +7,6 @@
 
 #include "absl/status/status.h"
 #include "router/base/interrupt.h"
-
 #include "router/base/pareto.h"
 #include "router/network/metric.h"
 #include "router/network/road_network.h"
@@ -58,9 +57,7 @@ class BoaStarSearch {
     uint64_t f_time, f_energy;
     uint32_t label;
     // std::priority_queue is a max-heap: "less" means popped later.
-    bool operator<(const Open& o) const {
-      return f_time != o.f_time ? f_time > o.f_time : f_energy > o.f_energy;
-    }
+    bool operator<(const Open& o) const { return f_time != o.f_time ? f_time > o.f_time : f_energy > o.f_energy; }
   };
   static constexpr uint32_t kNone = ~uint32_t{0};
 
@@ -73,7 +70,7 @@ class BoaStarSearch {
 
   const RoadNetworkView& network_;
   std::vector<uint32_t> first_in_, in_tail_, in_arc_;  // reverse adjacency
-  std::vector<uint32_t> min_time_, min_energy_arc_;     // per arc, over its alternatives
+  std::vector<uint32_t> min_time_, min_energy_arc_;    // per arc, over its alternatives
   std::vector<uint64_t> h_time_, h_energy_;
   std::vector<uint64_t> settled_energy_;  // least energy settled per node
   std::vector<Label> labels_;

@@ -8,8 +8,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "router/network/metric.h"
 #include "router/base/progress.h"
+#include "router/network/metric.h"
 
 namespace evr {
 

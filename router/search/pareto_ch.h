@@ -10,8 +10,8 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "router/base/interrupt.h"
-#include "router/network/metric.h"
 #include "router/base/pareto.h"
+#include "router/network/metric.h"
 #include "router/network/road_network.h"
 
 namespace evr {
@@ -117,7 +117,6 @@ class ParetoChQuery {
   uint64_t labels_settled_ = 0;
   const Interrupt* interrupt_ = nullptr;
   absl::Status interrupted_;
-
 };
 
 // The (arc, alternative) steps of the path to/from the root of `tree` ending at `label`;
@@ -126,7 +125,8 @@ std::vector<PathStep> UnpackTreePath(const ParetoChView& ch, const SearchTreeVie
 
 // Pareto set of forward ⊕ backward over their common nodes (the paper's sumset query), with
 // energy <= budget. With `origins`, also which labels (forward, backward) make each result.
-std::vector<Cost> CombineTrees(const SearchTreeView& forward, const SearchTreeView& backward, uint64_t energy_budget_mwh,
+std::vector<Cost> CombineTrees(const SearchTreeView& forward, const SearchTreeView& backward,
+                               uint64_t energy_budget_mwh,
                                std::vector<std::pair<uint32_t, uint32_t>>* origins = nullptr);
 
 }  // namespace evr

@@ -39,8 +39,8 @@ bool FrontCovers(const std::vector<Item>& front, const Cost& c, double epsilon, 
 template <typename Item, typename CostOf>
 void FrontInsert(std::vector<Item>* front, Item item, CostOf cost_of) {
   const Cost c = cost_of(item);
-  auto it = std::lower_bound(front->begin(), front->end(), c,
-                             [&](const Item& x, const Cost& y) { return cost_of(x) < y; });
+  auto it =
+      std::lower_bound(front->begin(), front->end(), c, [&](const Item& x, const Cost& y) { return cost_of(x) < y; });
   auto end = it;
   while (end != front->end() && cost_of(*end).energy_mwh >= c.energy_mwh) ++end;
   it = front->erase(it, end);
@@ -76,7 +76,9 @@ ParetoChView View(const ParetoChData& ch) {
 }
 
 ParetoChQuery::ParetoChQuery(const ParetoChView& ch)
-    : ch_(ch), settled_(ch.node_count()), min_energy_(ch.node_count(), kInfDistance),
+    : ch_(ch),
+      settled_(ch.node_count()),
+      min_energy_(ch.node_count(), kInfDistance),
       tree_index_of_rank_(ch.node_count(), ~uint32_t{0}) {}
 
 void ParetoChQuery::Search(uint32_t rank, bool forward, uint64_t budget, double epsilon, const SearchTree* meet) {
@@ -212,8 +214,8 @@ std::vector<PathStep> UnpackTreePath(const ParetoChView& ch, const SearchTreeVie
   return steps;
 }
 
-std::vector<Cost> CombineTrees(const SearchTreeView& forward, const SearchTreeView& backward, uint64_t energy_budget_mwh,
-                               std::vector<std::pair<uint32_t, uint32_t>>* origins) {
+std::vector<Cost> CombineTrees(const SearchTreeView& forward, const SearchTreeView& backward,
+                               uint64_t energy_budget_mwh, std::vector<std::pair<uint32_t, uint32_t>>* origins) {
   struct Sum {
     Cost cost;
     uint32_t f, b;

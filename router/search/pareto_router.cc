@@ -190,7 +190,8 @@ std::vector<ParetoRoute> ParetoRouter::RoutesFromTrees(std::span<const SearchTre
                                                        uint64_t energy_budget_mwh) const {
   std::vector<ParetoRoute> routes;
   for (uint32_t level = 0; level < forward.size() && level < data_.trees.size(); ++level) {
-    for (const Cost& c : CombineTrees(View(forward[level]), data_.trees[level].Backward(to_station), energy_budget_mwh)) {
+    for (const Cost& c :
+         CombineTrees(View(forward[level]), data_.trees[level].Backward(to_station), energy_budget_mwh)) {
       routes.push_back({c, level, {}});
     }
   }
@@ -201,7 +202,8 @@ std::vector<ParetoRoute> ParetoRouter::RoutesToTrees(uint32_t from_station, std:
                                                      uint64_t energy_budget_mwh) const {
   std::vector<ParetoRoute> routes;
   for (uint32_t level = 0; level < backward.size() && level < data_.trees.size(); ++level) {
-    for (const Cost& c : CombineTrees(data_.trees[level].Forward(from_station), View(backward[level]), energy_budget_mwh)) {
+    for (const Cost& c :
+         CombineTrees(data_.trees[level].Forward(from_station), View(backward[level]), energy_budget_mwh)) {
       routes.push_back({c, level, {}});
     }
   }

@@ -8,11 +8,11 @@
 
 #include "absl/status/status.h"
 #include "router/base/interrupt.h"
+#include "router/network/speed_levels.h"
 #include "router/search/boa_star.h"
 #include "router/search/contraction_hierarchy.h"
 #include "router/search/pareto_ch.h"
 #include "router/search/routing_data.h"
-#include "router/network/speed_levels.h"
 
 namespace evr {
 

@@ -38,7 +38,7 @@ class ParetoSweep {
   uint64_t last_labels() const { return label_key_.size(); }
 
  private:
-  struct Arc {  // one arc alternative of the search graph
+  struct Arc {       // one arc alternative of the search graph
     uint32_t other;  // head (forward) or tail (backward)
     uint32_t time_ms, energy_mwh;
     uint32_t step;  // the alternative's index in the network (steps_[step] is its PathStep)

@@ -5,8 +5,8 @@
 #include <span>
 #include <vector>
 
-#include "router/network/metric.h"
 #include "router/base/pareto.h"
+#include "router/network/metric.h"
 #include "router/network/road_network.h"
 
 namespace evr {
@@ -23,8 +23,8 @@ struct ReferencePath {
   uint64_t distance = kInfDistance;
   std::vector<uint32_t> arcs;
 };
-ReferencePath DijkstraPath(const RoadNetworkView& network, std::span<const uint32_t> weights,
-                           uint32_t source, uint32_t target);
+ReferencePath DijkstraPath(const RoadNetworkView& network, std::span<const uint32_t> weights, uint32_t source,
+                           uint32_t target);
 
 // Complete Pareto set of (time, energy) from source to target over all arcs and all their
 // alternatives, by multi-label setting (Martins): labels are settled in lexicographic order, a

@@ -22,7 +22,7 @@ struct StationPairsData {
   std::vector<uint32_t> pair_target;  // sorted per source station
   std::vector<uint64_t> first_byte;   // pair count + 1, into bytes
   std::vector<uint8_t> bytes;
-  std::vector<uint64_t> budget_mwh;   // one value
+  std::vector<uint64_t> budget_mwh;  // one value
 };
 
 // One point of a pair's set: its cost and the speed level it is driven at.

@@ -45,8 +45,8 @@ void EncodeTableLabels(const std::vector<TableLabel>& labels, std::vector<uint8_
 std::vector<TableLabel> RoundForTable(std::vector<std::tuple<Cost, uint32_t>> points) {
   std::vector<TableLabel> rounded;
   for (const auto& [c, level] : points) {
-    rounded.push_back({static_cast<uint32_t>((c.time_ms + 500) / 1000), static_cast<uint32_t>((c.energy_mwh + 500) / 1000),
-                       level});
+    rounded.push_back(
+        {static_cast<uint32_t>((c.time_ms + 500) / 1000), static_cast<uint32_t>((c.energy_mwh + 500) / 1000), level});
   }
   std::sort(rounded.begin(), rounded.end());
   std::vector<TableLabel> kept;

@@ -7,8 +7,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "router/search/pareto_ch.h"
 #include "router/base/progress.h"
+#include "router/search/pareto_ch.h"
 
 namespace evr {
 
@@ -17,13 +17,13 @@ namespace evr {
 // forward tree of station t, tree S + t its backward tree. Stored concatenated: each tree's
 // first_label offsets and parents are local to the tree, so a tree is a SearchTreeView in place.
 struct StationTreesData {
-  std::vector<uint32_t> first_node;   // tree count + 1, into node_rank
-  std::vector<uint32_t> first_cost;   // tree count + 1, into cost/parent/arc
+  std::vector<uint32_t> first_node;  // tree count + 1, into node_rank
+  std::vector<uint32_t> first_cost;  // tree count + 1, into cost/parent/arc
   std::vector<uint32_t> node_rank;
   std::vector<uint32_t> first_label;  // per tree node_count + 1 local offsets, concatenated
   std::vector<Cost> cost;
   std::vector<uint32_t> parent, arc;
-  std::vector<uint64_t> budget_mwh;   // one value
+  std::vector<uint64_t> budget_mwh;  // one value
 };
 
 struct StationTreesView {

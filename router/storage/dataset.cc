@@ -1,16 +1,16 @@
-#include "absl/strings/string_view.h"
 #include "router/storage/dataset.h"
-
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <fstream>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "absl/strings/string_view.h"
 #include "xxhash.h"
 
 namespace evr {
@@ -54,9 +54,7 @@ std::string ErrnoText() { return std::strerror(errno); }
 
 }  // namespace
 
-uint64_t Hash64(const void* data, size_t bytes, uint64_t seed) {
-  return XXH3_64bits_withSeed(data, bytes, seed);
-}
+uint64_t Hash64(const void* data, size_t bytes, uint64_t seed) { return XXH3_64bits_withSeed(data, bytes, seed); }
 
 absl::StatusOr<uint64_t> HashFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -187,11 +185,10 @@ absl::StatusOr<DataSet> DataSet::Open(const std::string& path) {
   std::string after = "the section table";
   std::vector<const SectionInfo*> by_offset;
   for (const SectionInfo& s : ds.sections_) by_offset.push_back(&s);
-  std::sort(by_offset.begin(), by_offset.end(),
-            [](const SectionInfo* a, const SectionInfo* b) {
-              // An empty section shares its offset with the next one.
-              return std::pair(a->offset, a->size) < std::pair(b->offset, b->size);
-            });
+  std::sort(by_offset.begin(), by_offset.end(), [](const SectionInfo* a, const SectionInfo* b) {
+    // An empty section shares its offset with the next one.
+    return std::pair(a->offset, a->size) < std::pair(b->offset, b->size);
+  });
   auto padding_ok = [&](uint64_t from, uint64_t to) {
     for (uint64_t i = from; i < to; ++i) {
       if (ds.data_[i] != 0) return false;

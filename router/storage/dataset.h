@@ -9,9 +9,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "absl/strings/string_view.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 
 namespace evr {
 
@@ -84,8 +84,8 @@ class DataSet {
     const SectionInfo* s = Find(name);
     if (s == nullptr) return absl::NotFoundError(absl::StrCat("data set has no section '", name, "'"));
     if (s->element_size != sizeof(T) || s->size % sizeof(T) != 0) {
-      return absl::DataLossError(absl::StrCat("section '", name, "' has elements of ", s->element_size,
-                                              " bytes, expected ", sizeof(T)));
+      return absl::DataLossError(
+          absl::StrCat("section '", name, "' has elements of ", s->element_size, " bytes, expected ", sizeof(T)));
     }
     return std::span<const T>(reinterpret_cast<const T*>(data_ + s->offset), s->size / sizeof(T));
   }

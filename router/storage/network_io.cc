@@ -37,7 +37,8 @@ void ForEachArray(Fn&& fn, auto& network) {
 }  // namespace
 
 void AddNetworkSections(const RoadNetwork& network, DataSetWriter* writer) {
-  AddSections(writer, "", [](auto&& fn, const auto& d) { ForEachArray(fn, d); }, network);
+  AddSections(
+      writer, "", [](auto&& fn, const auto& d) { ForEachArray(fn, d); }, network);
 }
 
 absl::StatusOr<RoadNetworkView> NetworkFromDataSet(const DataSet& dataset) {

@@ -2,8 +2,8 @@
 #define EVROUTE_ROUTER_STORAGE_NETWORK_IO_H_
 
 #include "absl/status/statusor.h"
-#include "router/storage/dataset.h"
 #include "router/network/road_network.h"
+#include "router/storage/dataset.h"
 
 namespace evr {
 

@@ -88,7 +88,8 @@ std::string CheckStationPairs(const StationPairsView& p, uint32_t station_count)
     return "pair offsets do not match the stations";
   }
   if (p.budget_mwh.size() != 1) return "no budget";
-  if (p.first_byte.size() != p.pair_target.size() + 1 || p.first_byte[0] != 0 || p.first_byte.back() != p.bytes.size()) {
+  if (p.first_byte.size() != p.pair_target.size() + 1 || p.first_byte[0] != 0 ||
+      p.first_byte.back() != p.bytes.size()) {
     return "byte offsets do not match the pairs";
   }
   for (uint32_t s = 0; s < station_count; ++s) {
@@ -108,7 +109,8 @@ std::string CheckStationPairs(const StationPairsView& p, uint32_t station_count)
 }  // namespace
 
 void AddStationPairsSections(const StationPairsData& pairs, DataSetWriter* writer) {
-  AddSections(writer, "", [](auto&& fn, const auto& d) { ForEachPairsArray(fn, d); }, pairs);
+  AddSections(
+      writer, "", [](auto&& fn, const auto& d) { ForEachPairsArray(fn, d); }, pairs);
 }
 
 absl::StatusOr<StationPairsView> StationPairsFromDataSet(const DataSet& dataset, uint32_t station_count) {
@@ -122,7 +124,8 @@ absl::StatusOr<StationPairsView> StationPairsFromDataSet(const DataSet& dataset,
 }
 
 void AddChSections(const ChData& ch, absl::string_view prefix, DataSetWriter* writer) {
-  AddSections(writer, absl::StrCat(prefix, "."), [](auto&& fn, const auto& d) { ForEachChArray(fn, d); }, ch);
+  AddSections(
+      writer, absl::StrCat(prefix, "."), [](auto&& fn, const auto& d) { ForEachChArray(fn, d); }, ch);
 }
 
 absl::StatusOr<ChView> ChFromDataSet(const DataSet& dataset, absl::string_view prefix) {
@@ -139,7 +142,8 @@ absl::StatusOr<ChView> ChFromDataSet(const DataSet& dataset, absl::string_view p
 
 std::string CheckCh(const ChView& ch) {
   const size_t n = ch.rank.size();
-  if (ch.order.size() != n || ch.first_up.size() != n + 1 || ch.first_down.size() != n + 1) return "node arrays differ in size";
+  if (ch.order.size() != n || ch.first_up.size() != n + 1 || ch.first_down.size() != n + 1)
+    return "node arrays differ in size";
   if (ch.first_up.back() != ch.up_head.size() || ch.up_weight.size() != ch.up_head.size() ||
       ch.up_arc.size() != ch.up_head.size()) {
     return "upward arrays differ in size";
@@ -171,7 +175,8 @@ std::string CheckCh(const ChView& ch) {
 }
 
 void AddParetoChSections(const ParetoChData& ch, absl::string_view prefix, DataSetWriter* writer) {
-  AddSections(writer, absl::StrCat(prefix, "."), [](auto&& fn, const auto& d) { ForEachParetoChArray(fn, d); }, ch);
+  AddSections(
+      writer, absl::StrCat(prefix, "."), [](auto&& fn, const auto& d) { ForEachParetoChArray(fn, d); }, ch);
 }
 
 absl::StatusOr<ParetoChView> ParetoChFromDataSet(const DataSet& dataset, absl::string_view prefix) {
@@ -199,9 +204,10 @@ std::string CheckParetoCh(const ParetoChView& ch) {
     std::span<const uint32_t> first, other, time, energy, arc;
     bool upward;
   };
-  for (const Graph& g : {Graph{"up", ch.first_up, ch.up_head, ch.up_time, ch.up_energy, ch.up_arc, true},
-                         Graph{"down", ch.first_down, ch.down_tail, ch.down_time, ch.down_energy, ch.down_arc, true},
-                         Graph{"core", ch.first_core, ch.core_head, ch.core_time, ch.core_energy, ch.core_arc, false}}) {
+  for (const Graph& g :
+       {Graph{"up", ch.first_up, ch.up_head, ch.up_time, ch.up_energy, ch.up_arc, true},
+        Graph{"down", ch.first_down, ch.down_tail, ch.down_time, ch.down_energy, ch.down_arc, true},
+        Graph{"core", ch.first_core, ch.core_head, ch.core_time, ch.core_energy, ch.core_arc, false}}) {
     if (g.first.size() != n + 1 || g.first.back() != g.other.size() || g.time.size() != g.other.size() ||
         g.energy.size() != g.other.size() || g.arc.size() != g.other.size()) {
       return absl::StrCat(g.name, " arrays differ in size");
@@ -224,7 +230,8 @@ std::string CheckParetoCh(const ParetoChView& ch) {
 }
 
 void AddStationTreesSections(const StationTreesData& trees, absl::string_view prefix, DataSetWriter* writer) {
-  AddSections(writer, absl::StrCat(prefix, "."), [](auto&& fn, const auto& d) { ForEachTreeArray(fn, d); }, trees);
+  AddSections(
+      writer, absl::StrCat(prefix, "."), [](auto&& fn, const auto& d) { ForEachTreeArray(fn, d); }, trees);
 }
 
 absl::StatusOr<StationTreesView> StationTreesFromDataSet(const DataSet& dataset, absl::string_view prefix) {
@@ -244,7 +251,8 @@ absl::StatusOr<StationTreesView> StationTreesFromDataSet(const DataSet& dataset,
 }
 
 void AddStationTableSections(const StationTableData& table, DataSetWriter* writer) {
-  AddSections(writer, "", [](auto&& fn, const auto& d) { ForEachTableArray(fn, d); }, table);
+  AddSections(
+      writer, "", [](auto&& fn, const auto& d) { ForEachTableArray(fn, d); }, table);
 }
 
 absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset) {

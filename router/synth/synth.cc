@@ -92,9 +92,8 @@ std::vector<std::pair<uint32_t, uint32_t>> GabrielGraph(std::span<const PlanePoi
     for (uint32_t b = a + 1; b < points.size(); ++b) {
       const PlanePoint m{(points[a].x + points[b].x) / 2, (points[a].y + points[b].y) / 2};
       const double r2 = Dist2(points[a], points[b]) / 4;
-      const bool blocked = grid.Any(m, std::sqrt(r2), [&](uint32_t c) {
-        return c != a && c != b && Dist2(points[c], m) < r2;
-      });
+      const bool blocked =
+          grid.Any(m, std::sqrt(r2), [&](uint32_t c) { return c != a && c != b && Dist2(points[c], m) < r2; });
       if (!blocked) edges.emplace_back(a, b);
     }
   }
@@ -167,9 +166,8 @@ class Rng {
 constexpr std::array<double, 7> kPowerKw = {50, 75, 100, 150, 175, 300, 350};
 constexpr std::array<uint32_t, 7> kPoints = {1, 2, 3, 4, 6, 8, 12};
 constexpr int kSiteCounts[7][7] = {
-    {65, 1464, 197, 62, 11, 4, 0}, {30, 77, 101, 8, 6, 5, 1}, {10, 11, 36, 10, 0, 0, 0},
-    {25, 323, 127, 68, 15, 5, 3},  {7, 32, 5, 18, 5, 0, 0},   {0, 171, 11, 130, 12, 8, 8},
-    {0, 19, 0, 99, 34, 0, 2},
+    {65, 1464, 197, 62, 11, 4, 0}, {30, 77, 101, 8, 6, 5, 1},   {10, 11, 36, 10, 0, 0, 0}, {25, 323, 127, 68, 15, 5, 3},
+    {7, 32, 5, 18, 5, 0, 0},       {0, 171, 11, 130, 12, 8, 8}, {0, 19, 0, 99, 34, 0, 2},
 };
 
 // maxspeed tag values a segment can carry (index 0: no tag, the profile's class default).
@@ -223,9 +221,8 @@ class Generator {
                                   double t1 = 1);
   void AddRoad(Road road) { roads_.push_back(std::move(road)); }
   // A two-way (or one-way pair) road between two vertices along `line` (vertices included).
-  void AddLine(const std::vector<PlanePoint>& line, uint32_t from, uint32_t to, RoadClass c, bool oneway,
-               bool at_grade, const std::string& ref, double urban_from_km, double urban_to_km, Speed rural,
-               Speed urban);
+  void AddLine(const std::vector<PlanePoint>& line, uint32_t from, uint32_t to, RoadClass c, bool oneway, bool at_grade,
+               const std::string& ref, double urban_from_km, double urban_to_km, Speed rural, Speed urban);
   Speed RuralSpeed(RoadClass c);
   void PlacePlaces();
   void BuildRoads();
@@ -282,8 +279,8 @@ std::vector<PlanePoint> Generator::Meander(PlanePoint a, PlanePoint b, double am
 }
 
 void Generator::AddLine(const std::vector<PlanePoint>& line, uint32_t from, uint32_t to, RoadClass c, bool oneway,
-                        bool at_grade, const std::string& ref, double urban_from_km, double urban_to_km,
-                        Speed rural, Speed urban) {
+                        bool at_grade, const std::string& ref, double urban_from_km, double urban_to_km, Speed rural,
+                        Speed urban) {
   Road road;
   road.road_class = c;
   road.oneway = oneway;
@@ -305,9 +302,9 @@ void Generator::AddLine(const std::vector<PlanePoint>& line, uint32_t from, uint
     at += seg;
     if (mid > section_end) {
       section_end = mid + rng_.Uniform(0.2, 1.5);
-      section = rural == kNoTag || urban == kNoTag ? rural
+      section = rural == kNoTag || urban == kNoTag              ? rural
                 : c != RoadClass::kMotorway && rng_.Chance(0.2) ? urban
-                : RuralSpeed(c);
+                                                                : RuralSpeed(c);
     }
     road.speed.push_back(mid < urban_from_km || mid > total - urban_to_km ? urban : section);
     road.vertices.push_back(i + 1 == line.size() ? to : AddVertex(line[i]));
@@ -318,10 +315,14 @@ void Generator::AddLine(const std::vector<PlanePoint>& line, uint32_t from, uint
 Speed Generator::RuralSpeed(RoadClass c) {
   const double u = rng_.Uniform();
   switch (c) {
-    case RoadClass::kMotorway: return u < 0.5 ? kNoTag : u < 0.7 ? kNone : u < 0.85 ? k130 : u < 0.95 ? k120 : k100;
-    case RoadClass::kTrunk: return u < 0.3 ? kNoTag : u < 0.8 ? k100 : k120;
-    case RoadClass::kPrimary: return u < 0.25 ? kNoTag : u < 0.6 ? k100 : u < 0.75 ? k80 : u < 0.9 ? k70 : kRural;
-    default: return u < 0.3 ? kNoTag : u < 0.55 ? k100 : u < 0.7 ? k80 : u < 0.85 ? k70 : u < 0.95 ? k60 : kRural;
+    case RoadClass::kMotorway:
+      return u < 0.5 ? kNoTag : u < 0.7 ? kNone : u < 0.85 ? k130 : u < 0.95 ? k120 : k100;
+    case RoadClass::kTrunk:
+      return u < 0.3 ? kNoTag : u < 0.8 ? k100 : k120;
+    case RoadClass::kPrimary:
+      return u < 0.25 ? kNoTag : u < 0.6 ? k100 : u < 0.75 ? k80 : u < 0.9 ? k70 : kRural;
+    default:
+      return u < 0.3 ? kNoTag : u < 0.55 ? k100 : u < 0.7 ? k80 : u < 0.85 ? k70 : u < 0.95 ? k60 : kRural;
   }
 }
 
@@ -330,8 +331,9 @@ void Generator::PlacePlaces() {
   const size_t n = o_.places > 0 ? static_cast<size_t>(o_.places)
                                  : std::max<size_t>(20, static_cast<size_t>(std::lround(area / kPaperAreaKm2 * 6000)));
   auto share = [&](int32_t given, double fraction, size_t at_least) {
-    const size_t v = given > 0 ? static_cast<size_t>(given)
-                               : std::max(at_least, static_cast<size_t>(std::lround(fraction * static_cast<double>(n))));
+    const size_t v = given > 0
+                         ? static_cast<size_t>(given)
+                         : std::max(at_least, static_cast<size_t>(std::lround(fraction * static_cast<double>(n))));
     return std::min(v, n);
   };
   motorway_cities_ = share(o_.motorway_cities, 0.015, 3);
@@ -368,7 +370,9 @@ void Generator::PlacePlaces() {
 
 void Generator::AddPlaceRoad(uint32_t a, uint32_t b, RoadClass c) {
   const Place &pa = places_[a], &pb = places_[b];
-  const std::string ref = absl::StrCat(c == RoadClass::kTrunk ? "B " : c == RoadClass::kPrimary ? "B " : "L ",
+  const std::string ref = absl::StrCat(c == RoadClass::kTrunk     ? "B "
+                                       : c == RoadClass::kPrimary ? "B "
+                                                                  : "L ",
                                        ++ref_counter_[Index(c)]);
   const Speed rural = RuralSpeed(c);
   const Speed urban = c == RoadClass::kTrunk ? k70 : k50;
@@ -491,8 +495,8 @@ void Generator::BuildInterchanges() {
       const PlanePoint side{-ends[i].toward.y * 0.1, ends[i].toward.x * 0.1};
       AddLink(ends[i].arrive, junction, {jp.x + side.x, jp.y + side.y}, RoadClass::kMotorwayLink);
       AddLink(junction, ends[i].depart, {jp.x - side.x, jp.y - side.y}, RoadClass::kMotorwayLink);
-      AddLine(Meander(c, jp, 0.02, 0.5), places_[p].vertex, junction, RoadClass::kPrimary, false, true, "", 50, 0,
-              k50, k50);
+      AddLine(Meander(c, jp, 0.02, 0.5), places_[p].vertex, junction, RoadClass::kPrimary, false, true, "", 50, 0, k50,
+              k50);
       // Motorway to motorway.
       for (size_t j = 0; j < ends.size(); ++j) {
         if (j == i) continue;
@@ -521,12 +525,12 @@ void Generator::BuildInterchanges() {
       const PlanePoint dir{m.centre[i + 1].x - m.centre[i - 1].x, m.centre[i + 1].y - m.centre[i - 1].y};
       const double len = std::hypot(dir.x, dir.y);
       const PlanePoint right{dir.y / len, -dir.x / len};
-      const double side = (places_[best].pos.x - m.centre[i].x) * right.x + (places_[best].pos.y - m.centre[i].y) * right.y > 0 ? 1 : -1;
+      const double side =
+          (places_[best].pos.x - m.centre[i].x) * right.x + (places_[best].pos.y - m.centre[i].y) * right.y > 0 ? 1
+                                                                                                                : -1;
       const PlanePoint j{m.centre[i].x + side * 0.35 * right.x, m.centre[i].y + side * 0.35 * right.y};
       const uint32_t junction = AddVertex(j);
-      auto bend = [&](size_t k) {
-        return PlanePoint{(m.centre[k].x + j.x) / 2, (m.centre[k].y + j.y) / 2};
-      };
+      auto bend = [&](size_t k) { return PlanePoint{(m.centre[k].x + j.x) / 2, (m.centre[k].y + j.y) / 2}; };
       AddLink(m.forward[i - 1], junction, bend(i - 1), RoadClass::kMotorwayLink);
       AddLink(junction, m.forward[i + 1], bend(i + 1), RoadClass::kMotorwayLink);
       AddLink(m.backward[i + 1], junction, bend(i + 1), RoadClass::kMotorwayLink);
@@ -582,7 +586,8 @@ void Generator::InsertCrossings() {
     for (uint32_t i = 0; i + 1 < v.size(); ++i) {
       const PlanePoint a = vertices_[v[i]], b = vertices_[v[i + 1]];
       for (int64_t gx = key(std::min(a.x, b.x)); gx <= key(std::max(a.x, b.x)); ++gx) {
-        for (int64_t gy = key(std::min(a.y, b.y)); gy <= key(std::max(a.y, b.y)); ++gy) grid[{gx, gy}].push_back({r, i});
+        for (int64_t gy = key(std::min(a.y, b.y)); gy <= key(std::max(a.y, b.y)); ++gy)
+          grid[{gx, gy}].push_back({r, i});
       }
     }
   }
@@ -689,7 +694,8 @@ void Generator::PlaceStations() {
         if (owner[end] == ~0u) continue;
         const Place& place = places_[owner[end]];
         for (uint32_t v : road.vertices) {
-          if (internal::Dist2(vertices_[v], place.pos) < place.radius_km * place.radius_km) near[owner[end]].push_back(v);
+          if (internal::Dist2(vertices_[v], place.pos) < place.radius_km * place.radius_km)
+            near[owner[end]].push_back(v);
         }
       }
     }
@@ -697,14 +703,14 @@ void Generator::PlaceStations() {
   std::vector<double> cumulative;
   double sum = 0;
   for (const Place& p : places_) cumulative.push_back(sum += p.population);
-  const int64_t wanted = o_.stations > 0 ? o_.stations
-                                         : std::lround(1051 * o_.width_km * o_.height_km / kPaperAreaKm2);
+  const int64_t wanted = o_.stations > 0 ? o_.stations : std::lround(1051 * o_.width_km * o_.height_km / kPaperAreaKm2);
   const int64_t remaining = std::max<int64_t>(0, wanted - summary_.service_area_stations);
   for (int64_t k = 0; k < remaining; ++k) {
     const size_t p = static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), rng_.Uniform() * sum) -
                                          cumulative.begin());
     const size_t place = std::min(p, places_.size() - 1);
-    const PlanePoint base = near[place].empty() ? places_[place].pos : vertices_[near[place][rng_.Index(near[place].size())]];
+    const PlanePoint base =
+        near[place].empty() ? places_[place].pos : vertices_[near[place][rng_.Index(near[place].size())]];
     const double angle = rng_.Uniform(0, 2 * std::numbers::pi), d = rng_.Uniform(0.03, 0.2);
     Station s = DrawStation({base.x + d * std::cos(angle), base.y + d * std::sin(angle)});
     s.name = absl::StrCat("Ort ", place + 1, " Ladepark ", k + 1);
@@ -718,7 +724,8 @@ absl::Status Generator::Write(const std::string& path) {
   // target (OSM's geometry nodes: degree-2 chains the importer compresses).
   double total_km = 0;
   for (const Road& road : roads_) {
-    for (size_t i = 1; i < road.vertices.size(); ++i) total_km += std::sqrt(internal::Dist2(vertices_[road.vertices[i - 1]], vertices_[road.vertices[i]]));
+    for (size_t i = 1; i < road.vertices.size(); ++i)
+      total_km += std::sqrt(internal::Dist2(vertices_[road.vertices[i - 1]], vertices_[road.vertices[i]]));
   }
   const double target = o_.target_nodes > 0 ? static_cast<double>(o_.target_nodes)
                                             : kPaperNodes * o_.width_km * o_.height_km / kPaperAreaKm2;
@@ -834,7 +841,8 @@ absl::Status Generator::Write(const std::string& path) {
         ++summary_.ways_by_class[static_cast<size_t>(Index(road.road_class))];
         if (road.oneway) ++summary_.oneway_ways;
       }
-      if (r % 4096 == 0) Report(progress_, "write", 0.4 + 0.6 * static_cast<double>(r) / static_cast<double>(roads_.size()));
+      if (r % 4096 == 0)
+        Report(progress_, "write", 0.4 + 0.6 * static_cast<double>(r) / static_cast<double>(roads_.size()));
     }
     flush(true);
     writer.close();
@@ -876,9 +884,9 @@ absl::StatusOr<SynthSummary> GenerateSyntheticNetwork(const SynthOptions& option
   }
   if (options.width_km > 3000 || options.height_km > 3000 || !IsValidLatLon(options.centre) ||
       std::abs(options.centre.lat) + options.height_km / 2 / kKmPerDegree > 80) {
-    return absl::InvalidArgumentError(absl::StrCat("country of ", options.width_km, " x ", options.height_km,
-                                                   " km around ", options.centre.lat, ",", options.centre.lon,
-                                                   " does not fit the local projection (at most 3000 km, within 80 degrees of latitude)"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "country of ", options.width_km, " x ", options.height_km, " km around ", options.centre.lat, ",",
+        options.centre.lon, " does not fit the local projection (at most 3000 km, within 80 degrees of latitude)"));
   }
   if (options.target_nodes < 0 || options.places < 0 || options.motorway_cities < 0 || options.trunk_places < 0 ||
       options.primary_places < 0 || options.stations < 0) {
@@ -911,9 +919,9 @@ std::string FormatSynthSummary(const SynthSummary& s) {
                           s.ways_by_class[static_cast<size_t>(c)]);
   }
   absl::StrAppendFormat(&out, "km total (way length, carriageways apart): %.1f\n", total);
-  absl::StrAppendFormat(&out, "stations: %d\nstations at service areas: %d\nstations in places: %d\ncharge points: %d\n",
-                        s.service_area_stations + s.place_stations, s.service_area_stations, s.place_stations,
-                        s.charge_points);
+  absl::StrAppendFormat(
+      &out, "stations: %d\nstations at service areas: %d\nstations in places: %d\ncharge points: %d\n",
+      s.service_area_stations + s.place_stations, s.service_area_stations, s.place_stations, s.charge_points);
   const char* labels[] = {"<50", "50-99", "100-149", "150-299", ">=300"};
   for (size_t i = 0; i < s.stations_by_power.size(); ++i) {
     absl::StrAppendFormat(&out, "stations %s kW: %d\n", labels[i], s.stations_by_power[i]);

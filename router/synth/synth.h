@@ -22,13 +22,12 @@ namespace evr {
 //
 // Layout: places at random with Zipf-like (Pareto) populations; Gabriel graphs over the largest
 // places give the road classes (motorway between the largest, then trunk, primary; secondary
-// roads join all places by their relative neighbourhood graph). Motorways are dual carriageways (two one-way ways) with interchanges at
-// their cities and exits to nearby places, joined by motorway_link ramps; a share of trunk roads
-// are one-way pairs too. At-grade roads that cross get a junction node; motorways and one-way
-// pairs cross on bridges. Geometry nodes along the ways make degree-2 chains as in OSM.
-// Charging stations are amenity=charging_station nodes at motorway service areas (both sides,
-// every 30-60 km) and in places (weighted by population), with capacity and socket outputs
-// drawn from the BNetzA 2022 fast-charger distribution.
+// roads join all places by their relative neighbourhood graph). Motorways are dual carriageways (two one-way ways) with
+// interchanges at their cities and exits to nearby places, joined by motorway_link ramps; a share of trunk roads are
+// one-way pairs too. At-grade roads that cross get a junction node; motorways and one-way pairs cross on bridges.
+// Geometry nodes along the ways make degree-2 chains as in OSM. Charging stations are amenity=charging_station nodes at
+// motorway service areas (both sides, every 30-60 km) and in places (weighted by population), with capacity and socket
+// outputs drawn from the BNetzA 2022 fast-charger distribution.
 struct SynthOptions {
   uint64_t seed = 1;
   double width_km = 800;
@@ -39,9 +38,9 @@ struct SynthOptions {
   int64_t target_nodes = 0;
   // 0: scaled by area (6,000 places on 800 x 600 km); the class shares are of the places.
   int32_t places = 0;
-  int32_t motorway_cities = 0;  // 0: 1.5 % of the places (at least 3)
-  int32_t trunk_places = 0;     // 0: 2.5 % (at least 5)
-  int32_t primary_places = 0;   // 0: 20 % (at least 10)
+  int32_t motorway_cities = 0;    // 0: 1.5 % of the places (at least 3)
+  int32_t trunk_places = 0;       // 0: 2.5 % (at least 5)
+  int32_t primary_places = 0;     // 0: 20 % (at least 10)
   double dual_trunk_share = 0.3;  // trunk roads built as one-way pairs
   // Total; service areas first, the rest in places. 0: the paper's 1,051 scaled by area.
   int32_t stations = 0;
@@ -58,9 +57,9 @@ struct SynthSummary {
   int64_t junction_nodes = 0;  // road nodes on 3 or more way segments
   int64_t ways = 0;
   int64_t oneway_ways = 0;
-  int64_t interchanges = 0;     // motorway-to-motorway ramps
-  int64_t exits = 0;            // motorway exits to places
-  int64_t crossings = 0;        // at-grade junctions where two roads cross
+  int64_t interchanges = 0;  // motorway-to-motorway ramps
+  int64_t exits = 0;         // motorway exits to places
+  int64_t crossings = 0;     // at-grade junctions where two roads cross
   std::array<double, kRoadClassCount> km_by_class{};
   std::array<int64_t, kRoadClassCount> ways_by_class{};
   int64_t service_area_stations = 0;

@@ -1,10 +1,10 @@
 #include "router/tools/flags.h"
 
-#include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <utility>
+
+#include <CLI/CLI.hpp>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
@@ -66,18 +66,20 @@ Flags::~Flags() = default;
 
 void Flags::Value(const std::string& names, const std::string& value_name, const std::string& help, Setter set) {
   const std::string name = FirstName(names);
-  app_->add_option(names, [set = std::move(set), name](const CLI::results_t& r) {
-        Apply(set, name, r.back());
-        return true;
-      }, help)
+  app_->add_option(
+          names,
+          [set = std::move(set), name](const CLI::results_t& r) {
+            Apply(set, name, r.back());
+            return true;
+          },
+          help)
       ->type_name(value_name)
       ->type_size(1)
       ->expected(1)
       ->allow_extra_args(false);
 }
 
-void Flags::String(const std::string& names, const std::string& value_name, std::string* out,
-                   const std::string& help) {
+void Flags::String(const std::string& names, const std::string& value_name, std::string* out, const std::string& help) {
   Value(names, value_name, help, [out](const std::string& v) {
     *out = v;
     return absl::OkStatus();
@@ -86,10 +88,13 @@ void Flags::String(const std::string& names, const std::string& value_name, std:
 
 void Flags::Repeated(const std::string& names, const std::string& value_name, const std::string& help, Setter set) {
   const std::string name = FirstName(names);
-  app_->add_option(names, [set = std::move(set), name](const CLI::results_t& r) {
-        for (const std::string& v : r) Apply(set, name, v);
-        return true;
-      }, help)
+  app_->add_option(
+          names,
+          [set = std::move(set), name](const CLI::results_t& r) {
+            for (const std::string& v : r) Apply(set, name, v);
+            return true;
+          },
+          help)
       ->type_name(value_name)
       ->type_size(1)
       ->expected(1)
@@ -99,11 +104,14 @@ void Flags::Repeated(const std::string& names, const std::string& value_name, co
 
 void Flags::Pair(const std::string& names, const std::string& value_names, std::string* first, std::string* second,
                  const std::string& help) {
-  app_->add_option(names, [first, second](const CLI::results_t& r) {
-        *first = r[r.size() - 2];
-        *second = r.back();
-        return true;
-      }, help)
+  app_->add_option(
+          names,
+          [first, second](const CLI::results_t& r) {
+            *first = r[r.size() - 2];
+            *second = r.back();
+            return true;
+          },
+          help)
       ->type_name(value_names)
       ->type_size(2)
       ->expected(1)
@@ -119,10 +127,13 @@ void Flags::Action(const std::string& names, const std::string& help, std::funct
 }
 
 void Flags::Positional(const std::string& name, const std::string& help, Setter set, bool repeated) {
-  CLI::Option* option = app_->add_option(name, [set = std::move(set), name](const CLI::results_t& r) {
+  CLI::Option* option = app_->add_option(
+      name,
+      [set = std::move(set), name](const CLI::results_t& r) {
         for (const std::string& v : r) Apply(set, name, v);
         return true;
-      }, help);
+      },
+      help);
   // CLI11 gives a positional more words while it allows extra arguments.
   option->type_name("")->type_size(1)->expected(1)->allow_extra_args(repeated);
   if (repeated) option->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -114,7 +114,8 @@ void AddFlags(Flags& flags, Options& o) {
 // What one flag cannot tell: which mode was asked for, and whether it has what it needs.
 absl::Status CheckModes(const Options& o) {
   const bool exporting = !o.export_dimacs_input.empty() || !o.export_geojson_input.empty();
-  if (exporting && (!o.prepare.roads.empty() || !o.prepare.stations.empty() || !o.prepare.out.empty() || !o.verify.empty())) {
+  if (exporting &&
+      (!o.prepare.roads.empty() || !o.prepare.stations.empty() || !o.prepare.out.empty() || !o.verify.empty())) {
     return absl::InvalidArgumentError(
         "--export-dimacs and --export-geojson read a data set; they cannot be combined with --roads, --stations, "
         "--out or --verify");
@@ -173,11 +174,12 @@ int ExportOne(absl::string_view what, const std::string& input, const std::strin
   }
   spdlog::info("{} export of {} written to {}", what, input, output);
   const uint32_t alternatives = network->first_alternative.empty() ? 0 : network->first_alternative.back();
-  std::printf("%.*s export: %s\nsource: %s\nfingerprint: %016llx\nnodes: %u\narcs: %u\narc alternatives: %u\n"
-              "stations: %u\n",
-              static_cast<int>(what.size()), what.data(), output.c_str(), input.c_str(),
-              static_cast<unsigned long long>(ds->fingerprint()), network->node_count(), network->arc_count(),
-              alternatives, network->station_count());
+  std::printf(
+      "%.*s export: %s\nsource: %s\nfingerprint: %016llx\nnodes: %u\narcs: %u\narc alternatives: %u\n"
+      "stations: %u\n",
+      static_cast<int>(what.size()), what.data(), output.c_str(), input.c_str(),
+      static_cast<unsigned long long>(ds->fingerprint()), network->node_count(), network->arc_count(), alternatives,
+      network->station_count());
   return 0;
 }
 

@@ -64,8 +64,7 @@ void AddFlags(Flags& flags, Args& a) {
               Valid([&s](const std::string& v) { return absl::SimpleAtoi(v, &s.seed); }));
   flags.Value("--width-km", "KM", "country width (default 800)", Number(&s.width_km));
   flags.Value("--height-km", "KM", "country height (default 600)", Number(&s.height_km));
-  flags.Value("--centre,--center", "LAT,LON", "country centre (default 51.0,10.4)",
-              Valid([&s](const std::string& v) {
+  flags.Value("--centre,--center", "LAT,LON", "country centre (default 51.0,10.4)", Valid([&s](const std::string& v) {
                 const std::pair<std::string, std::string> parts = absl::StrSplit(v, ',');
                 return absl::SimpleAtod(parts.first, &s.centre.lat) && absl::SimpleAtod(parts.second, &s.centre.lon);
               }));

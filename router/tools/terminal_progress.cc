@@ -1,10 +1,10 @@
-#include "absl/strings/string_view.h"
 #include "router/tools/terminal_progress.h"
-
-#include <unistd.h>
 
 #include <cstdio>
 
+#include <unistd.h>
+
+#include "absl/strings/string_view.h"
 #include "spdlog/spdlog.h"
 
 namespace evr {
@@ -26,8 +26,8 @@ void TerminalProgress::operator()(absl::string_view phase, double fraction) {
   if (tty_) {
     constexpr int kWidth = 30;
     const int filled = percent * kWidth / 100;
-    std::fprintf(stderr, "\r%-36.36s [%.*s%*s] %3d%% %6.1fs", phase_.c_str(), filled,
-                 "##############################", kWidth - filled, "", percent, seconds);
+    std::fprintf(stderr, "\r%-36.36s [%.*s%*s] %3d%% %6.1fs", phase_.c_str(), filled, "##############################",
+                 kWidth - filled, "", percent, seconds);
     if (percent >= 100) std::fputc('\n', stderr);
     std::fflush(stderr);
   } else if (percent >= 100) {

@@ -69,9 +69,8 @@ int main(int argc, char** argv) {
   std::string usage = "usage: evr-bench NAME [flags]\n";
   for (const auto& [name, entry] : registry) usage += "  evr-bench " + name + " " + entry.usage + "\n";
   evr::Flags flags("evr-bench", usage);
-  flags.Positional("NAME", "the benchmark family", [](const std::string& v) {
-    return absl::InvalidArgumentError("unknown benchmark '" + v + "'");
-  });
+  flags.Positional("NAME", "the benchmark family",
+                   [](const std::string& v) { return absl::InvalidArgumentError("unknown benchmark '" + v + "'"); });
   if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
   return flags.UsageError("a benchmark NAME is required");
 }

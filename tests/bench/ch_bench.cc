@@ -9,9 +9,9 @@
 #include "router/precompute/ch_build.h"
 #include "router/search/contraction_hierarchy.h"
 #include "router/search/reference_search.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
-#include "router/tools/flags.h"
 
 namespace evr::bench {
 namespace {

@@ -72,8 +72,7 @@ int BenchCharging(const std::vector<std::string>& args) {
 
     const double fast_time = EvalsPerSecond(
         fast_queries,
-        [&](const Query& q) { return models[q.model].SecondsToCharge(q.soc_from, q.soc_to, q.station_kw); },
-        &sink);
+        [&](const Query& q) { return models[q.model].SecondsToCharge(q.soc_from, q.soc_to, q.station_kw); }, &sink);
     const double ref_time = EvalsPerSecond(
         ref_queries,
         [&](const Query& q) { return ReferenceSecondsToCharge(models[q.model], q.soc_from, q.soc_to, q.station_kw); },
@@ -83,8 +82,7 @@ int BenchCharging(const std::vector<std::string>& args) {
         &sink);
     const double ref_soc = EvalsPerSecond(
         ref_queries,
-        [&](const Query& q) { return ReferenceSocAfter(models[q.model], q.soc_from, q.seconds, q.station_kw); },
-        &sink);
+        [&](const Query& q) { return ReferenceSocAfter(models[q.model], q.soc_from, q.seconds, q.station_kw); }, &sink);
 
     // Agreement on the reference's queries (the tests assert it; here it is shown on this sample).
     double worst_gap = 0;

@@ -1,21 +1,21 @@
 // evr-bench csdb: waiting-time estimates in process and over gRPC on loopback, announce
 // throughput in memory and durable (SQLite, group commit).
-#include <grpcpp/grpcpp.h>
-#include <optional>
-
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <thread>
+
+#include <grpcpp/grpcpp.h>
 
 #include "csdb/database.h"
 #include "csdb/sqlite_store.h"
 #include "proto/csdb.grpc.pb.h"
-#include "server/csdb_server.h"
 #include "router/tools/flags.h"
+#include "server/csdb_server.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {
@@ -56,7 +56,9 @@ void Fill(csdb::Database* db, uint32_t stations, int stops) {
 std::vector<csdb::EstimateQuery> RandomQueries(uint32_t stations, size_t n, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<csdb::EstimateQuery> q(n);
-  for (auto& e : q) e = {csdb::StationId(static_cast<uint32_t>(rng() % stations)), kNowMs + static_cast<TimeMs>(rng() % (12 * 3'600'000))};
+  for (auto& e : q)
+    e = {csdb::StationId(static_cast<uint32_t>(rng() % stations)),
+         kNowMs + static_cast<TimeMs>(rng() % (12 * 3'600'000))};
   return q;
 }
 
@@ -86,7 +88,8 @@ void InProcess(uint32_t stations, int stops, double seconds, const std::string& 
   for (const auto& e : out) wait_nonzero += e.wait > 0;
   Figure("planned stops", stops, "");
   Figure("stations", stations, "");
-  Figure("queries that wait (with statistics)", 100.0 * static_cast<double>(wait_nonzero) / static_cast<double>(out.size()), "%");
+  Figure("queries that wait (with statistics)",
+         100.0 * static_cast<double>(wait_nonzero) / static_cast<double>(out.size()), "%");
 }
 
 // A closed loop of `in_flight` callback calls for `seconds`; returns calls/s and fills latencies (ms).
@@ -246,8 +249,8 @@ void DurableInProcess(const std::string& path, int threads, double seconds) {
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&, t] {
       for (long i = 0; std::chrono::steady_clock::now() < end; ++i) {
-        const std::vector<csdb::StopSpec> spec = {{0, csdb::StationId(static_cast<uint32_t>(i % 100)),
-                                                   kNowMs + 60'000 + i * 1000, 1'800'000}};
+        const std::vector<csdb::StopSpec> spec = {
+            {0, csdb::StationId(static_cast<uint32_t>(i % 100)), kNowMs + 60'000 + i * 1000, 1'800'000}};
         csdb::AnnounceResult r;
         auto w = db.AnnounceStops(csdb::kDefaultScenario, "t" + std::to_string(t), std::to_string(i), spec, false,
                                   kNowMs, &r);
@@ -258,7 +261,8 @@ void DurableInProcess(const std::string& path, int threads, double seconds) {
   for (auto& th : pool) th.join();
   Figure("in-process durable announces per second (" + std::to_string(threads) + " writers)",
          static_cast<double>(done) / watch.Seconds(), "1/s");
-  Figure("in-process durable writes per transaction", static_cast<double>(done) / static_cast<double>(store->transactions()), "");
+  Figure("in-process durable writes per transaction",
+         static_cast<double>(done) / static_cast<double>(store->transactions()), "");
 }
 
 int BenchCsdb(const std::vector<std::string>& args) {

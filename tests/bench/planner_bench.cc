@@ -9,10 +9,9 @@
 #include <vector>
 
 #include "absl/strings/str_split.h"
-
-#include "router/storage/dataset.h"
 #include "router/planner/planner.h"
 #include "router/search/routing_data.h"
+#include "router/storage/dataset.h"
 #include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
@@ -59,8 +58,10 @@ int BenchPlanner(const std::vector<std::string>& args) {
     }
   }
   if (strategies.empty()) {
-    std::fprintf(stderr, "evr-bench planner: --strategies %s names none of adaptive, min-charge, charge-80, "
-                 "full-charge, fastest, economic\n", strategy_list.c_str());
+    std::fprintf(stderr,
+                 "evr-bench planner: --strategies %s names none of adaptive, min-charge, charge-80, "
+                 "full-charge, fastest, economic\n",
+                 strategy_list.c_str());
     return 2;
   }
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> dump(nullptr, std::fclose);
@@ -147,7 +148,8 @@ int BenchPlanner(const std::vector<std::string>& args) {
   return 0;
 }
 
-EVR_BENCH("planner", "--dataset FILE [--trips N] [--min-km KM] [--max-km KM] [--strategies S,..] [--dump FILE]", BenchPlanner);
+EVR_BENCH("planner", "--dataset FILE [--trips N] [--min-km KM] [--max-km KM] [--strategies S,..] [--dump FILE]",
+          BenchPlanner);
 
 }  // namespace
 }  // namespace evr::bench

@@ -9,8 +9,8 @@
 #include <random>
 
 #include "router/base/geo.h"
-#include "router/planner/planner.h"
 #include "router/network/speed_levels.h"
+#include "router/planner/planner.h"
 #include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
@@ -21,8 +21,8 @@
 namespace evr::bench {
 namespace {
 
-constexpr Strategy kStrategies[] = {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80,
-                                    Strategy::kFullCharge, Strategy::kFastest,  Strategy::kEconomic};
+constexpr Strategy kStrategies[] = {Strategy::kAdaptive,   Strategy::kMinCharge, Strategy::kCharge80,
+                                    Strategy::kFullCharge, Strategy::kFastest,   Strategy::kEconomic};
 
 class StationWaits final : public WaitingOracle {
  public:

@@ -2,20 +2,20 @@
 // and 16 calls in flight (throughput, latency, CPU per call), against the same core calls in
 // process (the RPC overhead). Client and server share this process, so "CPU per call" over
 // gRPC includes the client's share too: the overhead figure is an upper bound.
-#include <grpcpp/grpcpp.h>
-#include <optional>
-#include <sys/resource.h>
-
 #include <atomic>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <thread>
+
+#include <grpcpp/grpcpp.h>
+#include <sys/resource.h>
 
 #include "proto/router.grpc.pb.h"
 #include "router/planner/planner.h"
 #include "router/planner/station_distances.h"
-#include "server/router_server.h"
 #include "router/tools/flags.h"
+#include "server/router_server.h"
 #include "tests/bench/bench.h"
 
 namespace evr::bench {

@@ -3,16 +3,16 @@
 #include <optional>
 #include <random>
 
+#include "router/network/speed_levels.h"
+#include "router/precompute/pareto_ch_build.h"
+#include "router/precompute/precompute_routing.h"
 #include "router/search/boa_star.h"
 #include "router/search/contraction_hierarchy.h"
-#include "router/storage/dataset.h"
 #include "router/search/pareto_ch.h"
 #include "router/search/pareto_router.h"
 #include "router/search/reference_search.h"
 #include "router/search/routing_data.h"
-#include "router/network/speed_levels.h"
-#include "router/precompute/pareto_ch_build.h"
-#include "router/precompute/precompute_routing.h"
+#include "router/storage/dataset.h"
 #include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
@@ -152,7 +152,14 @@ int BenchRouting(const std::vector<std::string>& args) {
   QueryFigures("pareto boa* query", boa_us);
   Figure("pareto boa* speedup vs reference", Percentile(reference_us, 50) / Percentile(boa_us, 50), "x");
   Figure("pareto boa* sets unlike the reference", boa_mismatches, "");
-  Figure("pareto set size mean", [&] { double s = 0; for (double x : sizes) s += x; return s / static_cast<double>(sizes.size()); }(), "");
+  Figure(
+      "pareto set size mean",
+      [&] {
+        double s = 0;
+        for (double x : sizes) s += x;
+        return s / static_cast<double>(sizes.size());
+      }(),
+      "");
   Figure("pareto set size max", Percentile(sizes, 100), "");
   Figure("pareto ch speedup vs reference", Percentile(reference_us, 50) / Percentile(pch_us, 50), "x");
   if (!trees_us.empty()) {

@@ -5,8 +5,8 @@
 #include <memory>
 #include <string>
 
-#include "router/storage/dataset.h"
 #include "router/search/routing_data.h"
+#include "router/storage/dataset.h"
 #include "router/storage/routing_sections.h"
 
 namespace evr::bench {

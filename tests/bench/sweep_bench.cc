@@ -8,9 +8,9 @@
 #include "router/network/speed_levels.h"
 #include "router/search/pareto_sweep.h"
 #include "router/search/reference_search.h"
+#include "router/tools/flags.h"
 #include "tests/bench/bench.h"
 #include "tests/bench/routing_dataset.h"
-#include "router/tools/flags.h"
 
 namespace evr::bench {
 namespace {

@@ -1,8 +1,9 @@
 #include "router/base/csv.h"
 
-#include <catch2/catch.hpp>
 #include <string>
 #include <vector>
+
+#include <catch2/catch.hpp>
 
 namespace evr {
 namespace {

@@ -1,9 +1,10 @@
 #include "router/build/network_build.h"
 
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <queue>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "router/network/network_summary.h"
 
@@ -144,7 +145,7 @@ TEST_CASE("Network: stations split the nearest arc and get an access leg", "[net
   const uint32_t a = f.input.AddNode(At(0, 0)), b = f.input.AddNode(At(4, 0));
   f.input.AddWay({a, b}, RoadClass::kPrimary, Direction::kBoth, 80);
   StationInput s1{"s1", "one", "op", {49.0027, 8.02}, 4, 150};
-  StationInput s2{"s2", "two", "op", {49.0, 8.04}, 2, 50};  // exactly on b
+  StationInput s2{"s2", "two", "op", {49.0, 8.04}, 2, 50};   // exactly on b
   StationInput s3{"s3", "three", "op", {49.5, 8.0}, 2, 50};  // 55 km away
   const RoadNetwork n = f.Build({s1, s2, s3}, 2);
   CHECK(f.stats.stations_attached == 2);

@@ -1,13 +1,14 @@
 // Imports of the real OSM extracts in EVR_DATA_DIR, checked against counts computed independently
 // (osmium-tool + a Python script, see tests/data/osm_reference_counts.md).
 #include <algorithm>
+
 #include <catch2/catch.hpp>
 
-#include "router/import/graphml_import.h"
 #include "router/build/network_build.h"
-#include "router/network/network_summary.h"
+#include "router/import/graphml_import.h"
 #include "router/import/osm_import.h"
 #include "router/import/station_import.h"
+#include "router/network/network_summary.h"
 #include "tests/test_data.h"
 
 namespace evr {

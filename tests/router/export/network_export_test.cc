@@ -1,8 +1,5 @@
 #include "router/export/network_export.h"
 
-#include <unistd.h>
-
-#include <catch2/catch.hpp>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -13,11 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "router/import/graphml_import.h"
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
 #include "router/build/network_build.h"
-#include "router/storage/network_io.h"
+#include "router/import/graphml_import.h"
 #include "router/import/osm_import.h"
 #include "router/import/station_import.h"
+#include "router/storage/network_io.h"
 #include "tests/map_fixtures.h"
 #include "tests/test_data.h"
 

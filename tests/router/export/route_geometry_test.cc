@@ -2,8 +2,9 @@
 // against Google's published example and by round trip; the GeoJSON feature.
 #include "router/export/route_geometry.h"
 
-#include <catch2/catch.hpp>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 namespace evr {
 namespace {

@@ -98,8 +98,7 @@ TEST_CASE("GraphML: OSMnx style with lists, geometry and metres", "[graphml]") {
 }
 
 TEST_CASE("GraphML: file import equals text import; missing file is NotFound", "[graphml]") {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "evr_graphml_import_test.graphml";
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "evr_graphml_import_test.graphml";
   std::ofstream(path) << kOsmnx;
   RoadInput in;
   const absl::Status s = ImportGraphMlFile(path.string(), Builtin("paper"), &in);
@@ -111,8 +110,7 @@ TEST_CASE("GraphML: file import equals text import; missing file is NotFound", "
   CHECK(missing.code() == absl::StatusCode::kNotFound);
   CHECK(Contains(missing, "/nonexistent/x.graphml"));
   // A directory opens but cannot be read.
-  CHECK(!ImportGraphMlFile(std::filesystem::temp_directory_path().string(), Builtin("paper"), &in)
-             .ok());
+  CHECK(!ImportGraphMlFile(std::filesystem::temp_directory_path().string(), Builtin("paper"), &in).ok());
 }
 
 TEST_CASE("GraphML: ETISplus style with position_x/y and distance in km", "[graphml]") {
@@ -164,7 +162,7 @@ TEST_CASE("GraphML: undirected graph follows oneway", "[graphml]") {
   CHECK(in.ways[1].direction == Direction::kBackward);
   CHECK(in.ways[2].direction == Direction::kBoth);
   CHECK(in.ways[3].direction == Direction::kBoth);
-  CHECK(in.ways[4].direction == Direction::kBoth);  // not understood: an issue, two-way
+  CHECK(in.ways[4].direction == Direction::kBoth);     // not understood: an issue, two-way
   CHECK(in.ways[5].direction == Direction::kForward);  // the edge's own directed attribute
   REQUIRE(in.issues.count() == 1);
   CHECK(in.issues.first_messages()[0].find("line 11") != std::string::npos);
@@ -277,7 +275,8 @@ TEST_CASE("GraphML: NaN or out-of-range coordinates are errors", "[graphml]") {
     const std::string xml = std::string(R"(<graphml>
   <key id="x" for="node" attr.name="x"/><key id="y" for="node" attr.name="y"/>
   <graph edgedefault="directed">
-    <node id="bad1"><data key="x">)") + bad + R"(</data><data key="y">50</data></node>
+    <node id="bad1"><data key="x">)") +
+                            bad + R"(</data><data key="y">50</data></node>
   </graph></graphml>)";
     RoadInput in;
     const absl::Status s = ImportGraphMlText(xml, Builtin("paper"), &in);
@@ -287,8 +286,7 @@ TEST_CASE("GraphML: NaN or out-of-range coordinates are errors", "[graphml]") {
   }
 }
 
-TEST_CASE("GraphML: edge naming an unknown node is an error; forward references are fine",
-          "[graphml]") {
+TEST_CASE("GraphML: edge naming an unknown node is an error; forward references are fine", "[graphml]") {
   const std::string unknown = std::string(kHighwayHead) + R"(
     <edge source="1" target="99"><data key="h">primary</data></edge>
   </graph></graphml>)";

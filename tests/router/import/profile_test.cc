@@ -1,7 +1,8 @@
 #include "router/import/profile.h"
 
-#include <catch2/catch.hpp>
 #include <cmath>
+
+#include <catch2/catch.hpp>
 
 namespace evr {
 namespace {

@@ -1,8 +1,5 @@
 #include "router/import/station_import.h"
 
-#include <unistd.h>
-
-#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -10,6 +7,9 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include "absl/strings/str_cat.h"
 #include "tests/test_data.h"
@@ -38,23 +38,19 @@ constexpr char kNormal[] = "Normalladeeinrichtung";
 
 // absl::string_view, as Debian's Abseil StrCat does not take std::string_view.
 // One 26-field row of the 2022 layout.
-std::string Row2022(absl::string_view op, absl::string_view ort, absl::string_view lat,
-                    absl::string_view lon, absl::string_view type, absl::string_view points,
-                    absl::string_view p1, absl::string_view p2 = "",
+std::string Row2022(absl::string_view op, absl::string_view ort, absl::string_view lat, absl::string_view lon,
+                    absl::string_view type, absl::string_view points, absl::string_view p1, absl::string_view p2 = "",
                     absl::string_view anschluss = "44") {
-  return absl::StrCat(op, ";Hauptstr.;1;;12345;", ort, ";Bayern;Landkreis X;", lat, ";", lon,
-                      ";2021-05-25;", anschluss, ";", type, ";", points, ";AC Steckdose Typ 2;", p1,
-                      ";;AC Steckdose Typ 2;", p2, ";;;;;;;\n");
+  return absl::StrCat(op, ";Hauptstr.;1;;12345;", ort, ";Bayern;Landkreis X;", lat, ";", lon, ";2021-05-25;", anschluss,
+                      ";", type, ";", points, ";AC Steckdose Typ 2;", p1, ";;AC Steckdose Typ 2;", p2, ";;;;;;;\n");
 }
 
 // One 22-field row of the 2019 layout.
-std::string Row2019(absl::string_view op, absl::string_view plz_ort, absl::string_view lon,
-                    absl::string_view lat, absl::string_view type, absl::string_view points,
-                    absl::string_view p1, absl::string_view p2 = "",
+std::string Row2019(absl::string_view op, absl::string_view plz_ort, absl::string_view lon, absl::string_view lat,
+                    absl::string_view type, absl::string_view points, absl::string_view p1, absl::string_view p2 = "",
                     absl::string_view anschluss = "44") {
-  return absl::StrCat(op, ";Luisenring 49;", plz_ort, ";Baden-Württemberg;", lon, ";", lat,
-                      ";2019-02-25;", anschluss, ";", type, ";", points, ";AC Steckdose Typ 2;", p1,
-                      ";;AC Steckdose Typ 2;", p2, ";;;;;;;\n");
+  return absl::StrCat(op, ";Luisenring 49;", plz_ort, ";Baden-Württemberg;", lon, ";", lat, ";2019-02-25;", anschluss,
+                      ";", type, ";", points, ";AC Steckdose Typ 2;", p1, ";;AC Steckdose Typ 2;", p2, ";;;;;;;\n");
 }
 
 StationImport ImportOk(absl::StatusOr<StationImport> result) {
@@ -72,11 +68,9 @@ StationFilter Filter(StationFilter::Type type, double min_kw = 0) {
 
 TEST_CASE("Stations: BNetzA 2022 rows group by coordinates and operator") {
   const std::string csv = absl::StrCat(
-      kHeader2022,
-      Row2022("IONITY GmbH", "Irschenberg", "47.8019310", "12.1761230", kFast, "2", "50", "50"),
+      kHeader2022, Row2022("IONITY GmbH", "Irschenberg", "47.8019310", "12.1761230", kFast, "2", "50", "50"),
       // A device 4.5 m away at the same site (same 1e-4 degree cell), same operator: joins it.
-      Row2022("IONITY GmbH", "Irschenberg", "47.80189", "12.176123", kFast, "4", "350",
-              "150"),
+      Row2022("IONITY GmbH", "Irschenberg", "47.80189", "12.176123", kFast, "4", "350", "150"),
       // Same place, another operator: a station of its own.
       Row2022("Mer Germany GmbH", "Irschenberg", "47.801931", "12.176123", kFast, "1", "75"),
       Row2022("Charge-ON", "Düsseldorf", "51.22695", "6.78335", kNormal, "1", "22"));
@@ -123,8 +117,7 @@ TEST_CASE("Stations: BNetzA 2019 header, decimal commas and the Anschlussleistun
   const std::string csv = absl::StrCat(
       kHeader2019,
       // The no-break space is how one release padded a coordinate typed as text.
-      Row2019("MVV Energie AG", "68159 Mannheim", "8,468098", "49,494409\xC2\xA0", kFast, "2",
-              "50,5", "22"),
+      Row2019("MVV Energie AG", "68159 Mannheim", "8,468098", "49,494409\xC2\xA0", kFast, "2", "50,5", "22"),
       // No P values: the row's Anschlussleistung stands in.
       Row2019("EnBW", "76646 Bruchsal", "8.589817", "49.129422", kFast, "1", "", "", "150"),
       // A 0 kW point is noise: ignored with an issue, the other point counts.
@@ -144,17 +137,17 @@ TEST_CASE("Stations: BNetzA 2019 header, decimal commas and the Anschlussleistun
 }
 
 TEST_CASE("Stations: malformed BNetzA rows are counted and reported with their line") {
-  const std::string csv = absl::StrCat(
-      kHeader2022, Row2022("A", "Ort", "", "12.1", kFast, "2", "50"),  // line 2: missing latitude
-      Row2022("A", "Ort", "abc", "12.1", kFast, "2", "50"),            // line 3
-      Row2022("A", "Ort", "48.1", "NaN", kFast, "2", "50"),            // line 4
-      Row2022("A", "Ort", "95.0", "12.1", kFast, "2", "50"),           // line 5
-      Row2022("A", "Ort", "0", "0", kFast, "2", "50"),                 // line 6
-      Row2022("A", "Ort", "48.1", "-180.5", kFast, "2", "50"),         // line 7
-      "A;too;few;fields\n",                                            // line 8
-      Row2022("A", "Ort", "48.1", "12.1", "Wallbox", "2", "50"),       // line 9: unknown type
-      Row2022("A", "Ort", "48.1", "12.1", kFast, "zwei", "50"),        // line 10: kept, 1 point
-      Row2022("A", "Ort", "48.2", "12.2", kNormal, "2", "22"));  // line 11: filtered, not judged
+  const std::string csv =
+      absl::StrCat(kHeader2022, Row2022("A", "Ort", "", "12.1", kFast, "2", "50"),  // line 2: missing latitude
+                   Row2022("A", "Ort", "abc", "12.1", kFast, "2", "50"),            // line 3
+                   Row2022("A", "Ort", "48.1", "NaN", kFast, "2", "50"),            // line 4
+                   Row2022("A", "Ort", "95.0", "12.1", kFast, "2", "50"),           // line 5
+                   Row2022("A", "Ort", "0", "0", kFast, "2", "50"),                 // line 6
+                   Row2022("A", "Ort", "48.1", "-180.5", kFast, "2", "50"),         // line 7
+                   "A;too;few;fields\n",                                            // line 8
+                   Row2022("A", "Ort", "48.1", "12.1", "Wallbox", "2", "50"),       // line 9: unknown type
+                   Row2022("A", "Ort", "48.1", "12.1", kFast, "zwei", "50"),        // line 10: kept, 1 point
+                   Row2022("A", "Ort", "48.2", "12.2", kNormal, "2", "22"));        // line 11: filtered, not judged
   const StationImport r = ImportOk(ImportBnetzaCsv(csv, Filter(StationFilter::Type::kFast)));
   CHECK(r.rows_read == 10);
   CHECK(r.rows_invalid == 8);
@@ -173,18 +166,16 @@ TEST_CASE("Stations: malformed BNetzA rows are counted and reported with their l
   CHECK_THAT(m[5], Contains("line 7:") && Contains("longitude '-180.5' is out of range"));
   CHECK_THAT(m[6], Contains("line 8:") && Contains("4 fields where the header has 26"));
   CHECK_THAT(m[7], Contains("line 9:") && Contains("'Wallbox'"));
-  CHECK_THAT(m[8],
-             Contains("line 10:") && Contains("Anzahl Ladepunkte") && Contains("counted as 1"));
+  CHECK_THAT(m[8], Contains("line 10:") && Contains("Anzahl Ladepunkte") && Contains("counted as 1"));
 }
 
 TEST_CASE("Stations: min_kw judges the grouped station and counts its rows as filtered") {
-  const std::string csv = absl::StrCat(
-      kHeader2022, Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "50", "50"),
-      Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "150", "150"),  // lifts the group above
-      Row2022("B", "Ort", "48.2", "12.2", kFast, "2", "50", "50"),
-      Row2022("B", "Ort", "48.2", "12.2", kFast, "1", "75"));
-  const StationImport r =
-      ImportOk(ImportBnetzaCsv(csv, Filter(StationFilter::Type::kFast, /*min_kw=*/100)));
+  const std::string csv =
+      absl::StrCat(kHeader2022, Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "50", "50"),
+                   Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "150", "150"),  // lifts the group above
+                   Row2022("B", "Ort", "48.2", "12.2", kFast, "2", "50", "50"),
+                   Row2022("B", "Ort", "48.2", "12.2", kFast, "1", "75"));
+  const StationImport r = ImportOk(ImportBnetzaCsv(csv, Filter(StationFilter::Type::kFast, /*min_kw=*/100)));
   CHECK(r.rows_read == 4);
   CHECK(r.rows_filtered == 2);
   REQUIRE(r.stations.size() == 1);
@@ -194,12 +185,12 @@ TEST_CASE("Stations: min_kw judges the grouped station and counts its rows as fi
 }
 
 TEST_CASE("Stations: quoted BNetzA fields may hold the delimiter and line breaks") {
-  const std::string csv = absl::StrCat(
-      "\xEF\xBB\xBF", kHeader2019,
-      "\"Autobahn Tank & Rast GmbH\";\"BAB6; Raststätte Hockenheimring\";68766 Hockenheim;BW;"
-      "8.5;49.3;2019-01-01;50;Schnellladeeinrichtung;1;DC CCS;50;\"d161 d2d2\r\n6296 2C1C\";"
-      ";;;;;;;;\r\n",
-      Row2019("MVV Energie AG", "68159 Mannheim", "8.4", "49.4", kFast, "1", "50"));
+  const std::string csv =
+      absl::StrCat("\xEF\xBB\xBF", kHeader2019,
+                   "\"Autobahn Tank & Rast GmbH\";\"BAB6; Raststätte Hockenheimring\";68766 Hockenheim;BW;"
+                   "8.5;49.3;2019-01-01;50;Schnellladeeinrichtung;1;DC CCS;50;\"d161 d2d2\r\n6296 2C1C\";"
+                   ";;;;;;;;\r\n",
+                   Row2019("MVV Energie AG", "68159 Mannheim", "8.4", "49.4", kFast, "1", "50"));
   const StationImport r = ImportOk(ImportBnetzaCsv(csv, Filter(StationFilter::Type::kFast)));
   CHECK(r.rows_invalid == 0);
   REQUIRE(r.stations.size() == 2);
@@ -210,19 +201,18 @@ TEST_CASE("Stations: quoted BNetzA fields may hold the delimiter and line breaks
 }
 
 TEST_CASE("Stations: an unclosed quote fails the import with its line; cut input never crashes") {
-  const std::string csv =
-      absl::StrCat(kHeader2022, Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "50"),
-                   Row2022("\"A", "Ort", "48.1", "12.1", kFast, "2", "50"),
-                   Row2022("B", "Ort", "48.2", "12.2", kFast, "2", "50"));
+  const std::string csv = absl::StrCat(kHeader2022, Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "50"),
+                                       Row2022("\"A", "Ort", "48.1", "12.1", kFast, "2", "50"),
+                                       Row2022("B", "Ort", "48.2", "12.2", kFast, "2", "50"));
   const absl::StatusOr<StationImport> r = ImportBnetzaCsv(csv, StationFilter());
   REQUIRE_FALSE(r.ok());
   CHECK(r.status().code() == absl::StatusCode::kInvalidArgument);
   CHECK_THAT(std::string(r.status().message()), Contains("line 3"));
 
   // Every prefix of a valid file, cut mid-field or mid-character, gives a result or an error.
-  const std::string good = absl::StrCat(
-      kHeader2019, Row2019("MVV", "68159 Mannheim", "8,46", "49,49", kFast, "2", "50", "22"),
-      Row2019("\"B; C\"", "1 X", "8.5", "49.5", kNormal, "1", "11"));
+  const std::string good =
+      absl::StrCat(kHeader2019, Row2019("MVV", "68159 Mannheim", "8,46", "49,49", kFast, "2", "50", "22"),
+                   Row2019("\"B; C\"", "1 X", "8.5", "49.5", kNormal, "1", "11"));
   for (size_t n = 0; n <= good.size(); ++n) {
     const absl::StatusOr<StationImport> cut =
         ImportBnetzaCsv(std::string_view(good).substr(0, n), Filter(StationFilter::Type::kAll));
@@ -231,9 +221,8 @@ TEST_CASE("Stations: an unclosed quote fails the import with its line; cut input
 }
 
 TEST_CASE("Stations: BNetzA header without a required column is an error naming it") {
-  const absl::StatusOr<StationImport> r = ImportBnetzaCsv(
-      "Betreiber;Ort;Breitengrad;Art der Ladeeinrichtung;Anzahl Ladepunkte;P1 [kW]\n",
-      StationFilter());
+  const absl::StatusOr<StationImport> r =
+      ImportBnetzaCsv("Betreiber;Ort;Breitengrad;Art der Ladeeinrichtung;Anzahl Ladepunkte;P1 [kW]\n", StationFilter());
   REQUIRE_FALSE(r.ok());
   CHECK(r.status().code() == absl::StatusCode::kInvalidArgument);
   CHECK_THAT(std::string(r.status().message()), Contains("Längengrad"));
@@ -291,8 +280,7 @@ TEST_CASE("Stations: our CSV rejects bad rows with their line and a missing colu
   CHECK_THAT(m[5], Contains("line 8:") && Contains("line 7"));
   CHECK_THAT(m[6], Contains("line 9:") && Contains("id is missing"));
 
-  const absl::StatusOr<StationImport> missing =
-      ImportStationCsv("id,name,lat,lon,kw\n1,x,52,13,50\n", StationFilter());
+  const absl::StatusOr<StationImport> missing = ImportStationCsv("id,name,lat,lon,kw\n1,x,52,13,50\n", StationFilter());
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.status().code() == absl::StatusCode::kInvalidArgument);
   CHECK_THAT(std::string(missing.status().message()), Contains("\"points\""));
@@ -316,9 +304,8 @@ class TempFile {
 };
 
 TEST_CASE("Stations: ImportStationsFile picks the format from the header") {
-  const TempFile bnetza("bnetza.csv",
-                        absl::StrCat("\xEF\xBB\xBF", kHeader2022,
-                                     Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "50")));
+  const TempFile bnetza(
+      "bnetza.csv", absl::StrCat("\xEF\xBB\xBF", kHeader2022, Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "50")));
   const StationImport b = ImportOk(ImportStationsFile(bnetza.path(), StationFilter()));
   REQUIRE(b.stations.size() == 1);
   CHECK(b.stations[0].source_id == "bnetza:2");
@@ -332,16 +319,14 @@ TEST_CASE("Stations: ImportStationsFile picks the format from the header") {
   const TempFile incomplete("incomplete.csv", "id,lat,lon\nx,48.1,12.1\n");
   const absl::StatusOr<StationImport> i = ImportStationsFile(incomplete.path(), StationFilter());
   REQUIRE_FALSE(i.ok());
-  CHECK_THAT(std::string(i.status().message()),
-             Contains(incomplete.path()) && Contains("\"points\""));
+  CHECK_THAT(std::string(i.status().message()), Contains(incomplete.path()) && Contains("\"points\""));
 
   const TempFile unknown("unknown.csv", "Latitude,Longitude,Name\n1,2,3\n");
   const absl::StatusOr<StationImport> u = ImportStationsFile(unknown.path(), StationFilter());
   REQUIRE_FALSE(u.ok());
   CHECK(u.status().code() == absl::StatusCode::kInvalidArgument);
-  CHECK_THAT(std::string(u.status().message()),
-             Contains("unknown station file format") && Contains(unknown.path()) &&
-                 Contains("id,name,lat,lon,points,kw") && Contains("Betreiber"));
+  CHECK_THAT(std::string(u.status().message()), Contains("unknown station file format") && Contains(unknown.path()) &&
+                                                    Contains("id,name,lat,lon,points,kw") && Contains("Betreiber"));
 
   const TempFile empty("empty.csv", "");
   const absl::StatusOr<StationImport> e = ImportStationsFile(empty.path(), StationFilter());
@@ -356,8 +341,7 @@ TEST_CASE("Stations: ImportStationsFile picks the format from the header") {
   CHECK_THAT(std::string(n.status().message()), Contains(absent));
 
   const std::string directory = std::filesystem::temp_directory_path().string();
-  CHECK(ImportStationsFile(directory, StationFilter()).status().code() ==
-        absl::StatusCode::kNotFound);
+  CHECK(ImportStationsFile(directory, StationFilter()).status().code() == absl::StatusCode::kNotFound);
 }
 
 TEST_CASE("Stations: LooksLikeBnetza") {
@@ -377,8 +361,7 @@ TEST_CASE("Stations: real BNetzA register 2022-01-01") {
   EVR_REQUIRE_DATA_FILE(path, "charging/bnetza-ladesaeulenregister-2022-01-01.csv");
   const auto start = std::chrono::steady_clock::now();
   const StationImport r = ImportOk(ImportStationsFile(path, Filter(StationFilter::Type::kFast)));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO("import took " << seconds << " s");
   CHECK(r.rows_read == 25868);
   CHECK(r.rows_invalid == 0);

@@ -1,12 +1,13 @@
 #include "router/model/charging_model.h"
 
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <catch2/catch.hpp>
 
 namespace evr {
 namespace {
@@ -37,12 +38,12 @@ struct Worst {
 
 // "cp-cv 40 kWh at 50 kW, 0.2 -> 0.8: fast 1728 s, reference 1728 s". For SocAfter queries `to` is
 // the duration and the results are SOCs (unit "").
-std::string Query(ChargingProtocol protocol, double kwh, double kw, double from, double to, double fast,
-                  double ref, const char* unit = " s") {
+std::string Query(ChargingProtocol protocol, double kwh, double kw, double from, double to, double fast, double ref,
+                  const char* unit = " s") {
   std::ostringstream os;
   os.precision(17);
-  os << ChargingProtocolName(protocol) << " " << kwh << " kWh at " << kw << " kW, " << from << " -> " << to
-     << ": fast " << fast << unit << ", reference " << ref << unit;
+  os << ChargingProtocolName(protocol) << " " << kwh << " kWh at " << kw << " kW, " << from << " -> " << to << ": fast "
+     << fast << unit << ", reference " << ref << unit;
   return os.str();
 }
 
@@ -167,8 +168,8 @@ TEST_CASE("Charging: fast path agrees with the per-second reference on a dense g
       }
     }
   }
-  WARN("grid: " << queries << " queries; worst SecondsToCharge gap " << seconds.error << " s at "
-                << seconds.where << "; worst SocAfter gap " << soc_after.error << " s at " << soc_after.where);
+  WARN("grid: " << queries << " queries; worst SecondsToCharge gap " << seconds.error << " s at " << seconds.where
+                << "; worst SocAfter gap " << soc_after.error << " s at " << soc_after.where);
   CHECK(seconds.error <= 1.0);
   CHECK(soc_after.error <= 1.0);
   // Both evaluate the same per-second recurrence, so only rounding may separate them (seen: ~1e-7 s);
@@ -200,10 +201,9 @@ TEST_CASE("Charging: fast path agrees with the per-second reference on random in
     round_trip.Add(std::abs(back - target) * 1e6,
                    Query(protocol, c, kw, a, b, back, target, "") + " (round trip SOC, gap x 1e6)");
   }
-  WARN("random: worst SecondsToCharge gap " << seconds.error << " s at " << seconds.where
-                                            << "; worst SocAfter gap " << soc_after.error << " s at "
-                                            << soc_after.where << "; worst round trip " << round_trip.error
-                                            << " ppm at " << round_trip.where);
+  WARN("random: worst SecondsToCharge gap " << seconds.error << " s at " << seconds.where << "; worst SocAfter gap "
+                                            << soc_after.error << " s at " << soc_after.where << "; worst round trip "
+                                            << round_trip.error << " ppm at " << round_trip.where);
   CHECK(seconds.error <= 1.0);
   CHECK(soc_after.error <= 1.0);
   CHECK(seconds.error <= 1e-3);

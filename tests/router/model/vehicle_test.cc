@@ -1,11 +1,12 @@
 #include "router/model/vehicle.h"
 
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <set>
 #include <string>
+
+#include <catch2/catch.hpp>
 
 namespace evr {
 namespace {
@@ -47,9 +48,18 @@ TEST_CASE("Vehicle: validation names the bad field and value", "[vehicle]") {
       {"reserve_soc", [](Vehicle& v) { v.reserve_soc = 0.995; }},  // at or above end_soc 0.99
       {"end_soc", [](Vehicle& v) { v.end_soc = 1.0; }},
       {"end_soc", [](Vehicle& v) { v.end_soc = 0; }},
-      {"drag_divisor", [](Vehicle& v) { v.energy_model = PaperEnergyModel({0.05, 0, 2}); }},
-      {"constant_kwh_per_km", [](Vehicle& v) { v.energy_model = PaperEnergyModel({-0.05, 90000, 2}); }},
-      {"speed_numerator", [&](Vehicle& v) { v.energy_model = PaperEnergyModel({0.05, 90000, nan}); }},
+      {"drag_divisor",
+       [](Vehicle& v) {
+         v.energy_model = PaperEnergyModel({0.05, 0, 2});
+       }},
+      {"constant_kwh_per_km",
+       [](Vehicle& v) {
+         v.energy_model = PaperEnergyModel({-0.05, 90000, 2});
+       }},
+      {"speed_numerator",
+       [&](Vehicle& v) {
+         v.energy_model = PaperEnergyModel({0.05, 90000, nan});
+       }},
   };
   for (const Case& c : cases) {
     Vehicle v = GenericVehicle(30);

@@ -1,8 +1,9 @@
 #include "router/network/node_snap.h"
 
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "tests/map_fixtures.h"
 

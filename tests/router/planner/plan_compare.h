@@ -4,8 +4,9 @@
 // What the planner tests that compare two ways of planning share: an oracle whose waits are no
 // lower bounds, every strategy, and a bit-for-bit plan comparison.
 
-#include <catch2/catch.hpp>
 #include <span>
+
+#include <catch2/catch.hpp>
 
 #include "absl/status/statusor.h"
 #include "router/planner/planner.h"
@@ -17,7 +18,9 @@ class HashOracle final : public WaitingOracle {
  public:
   void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override {
     for (size_t i = 0; i < queries.size(); ++i) {
-      wait_s[i] = static_cast<double>((queries[i].station * 7919u + static_cast<uint32_t>(queries[i].arrival_s) / 600) % 5) * 300;
+      wait_s[i] =
+          static_cast<double>((queries[i].station * 7919u + static_cast<uint32_t>(queries[i].arrival_s) / 600) % 5) *
+          300;
     }
   }
 };
@@ -39,8 +42,8 @@ inline void CheckSamePlan(const absl::StatusOr<Plan>& a, const absl::StatusOr<Pl
   CHECK(a->total_s == b->total_s);
 }
 
-inline constexpr Strategy kStrategies[] = {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80,
-                                    Strategy::kFullCharge, Strategy::kFastest,  Strategy::kEconomic};
+inline constexpr Strategy kStrategies[] = {Strategy::kAdaptive,   Strategy::kMinCharge, Strategy::kCharge80,
+                                           Strategy::kFullCharge, Strategy::kFastest,   Strategy::kEconomic};
 
 }  // namespace evr::testing
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "router/model/charging_model.h"
-#include "router/search/pareto_router.h"
 #include "router/planner/planner.h"
+#include "router/search/pareto_router.h"
 #include "router/search/routing_data.h"
 
 namespace evr::testing {
@@ -38,9 +38,8 @@ struct Label {
 
 // Keeps the labels no other label beats in both time and SOC.
 inline std::vector<Label> Front(std::vector<Label> labels) {
-  std::sort(labels.begin(), labels.end(), [](const Label& a, const Label& b) {
-    return a.t != b.t ? a.t < b.t : a.soc > b.soc;
-  });
+  std::sort(labels.begin(), labels.end(),
+            [](const Label& a, const Label& b) { return a.t != b.t ? a.t < b.t : a.soc > b.soc; });
   std::vector<Label> kept;
   for (const Label& l : labels) {
     if (kept.empty() || l.soc > kept.back().soc + 1e-12) kept.push_back(l);
@@ -63,14 +62,17 @@ inline BruteForceResult BruteForcePlan(const RoutingData& data, ParetoRouter& ro
   const auto node_of = [&](size_t p) {
     return p < c ? n.station_node[candidates[p]] : p == c ? req.origin : req.destination;
   };
-  const uint64_t budget = static_cast<uint64_t>(std::floor(car.UsableKwh(std::max(car.initial_soc, car.end_soc)) * 1e6));
+  const uint64_t budget =
+      static_cast<uint64_t>(std::floor(car.UsableKwh(std::max(car.initial_soc, car.end_soc)) * 1e6));
   std::vector<std::vector<std::vector<ParetoRoute>>> routes(c + 2, std::vector<std::vector<ParetoRoute>>(c + 2));
   for (size_t a = 0; a <= c; ++a) {
     for (size_t b = 0; b < c + 2; ++b) {
       if (a != b && b != c) routes[a][b] = router.Routes(node_of(a), node_of(b), budget);
     }
   }
-  const auto used_soc = [&](const ParetoRoute& r) { return static_cast<double>(r.cost.energy_mwh) / 1e6 / car.battery_kwh; };
+  const auto used_soc = [&](const ParetoRoute& r) {
+    return static_cast<double>(r.cost.energy_mwh) / 1e6 / car.battery_kwh;
+  };
   const double slack = 1e-9;
 
   BruteForceResult best;

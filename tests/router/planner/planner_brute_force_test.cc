@@ -2,21 +2,23 @@
 // networks: no strategy may beat the reference (it would be infeasible or mis-summed), every trip
 // the reference reaches with <= 3 stops the planner reaches too, and the adaptive strategy's
 // optimality gap stays small.
-#include <catch2/catch.hpp>
+#include "tests/router/planner/planner_brute_force.h"
+
 #include <map>
 #include <random>
 
-#include "router/planner/planner.h"
+#include <catch2/catch.hpp>
+
 #include "router/network/speed_levels.h"
+#include "router/planner/planner.h"
 #include "tests/map_fixtures.h"
-#include "tests/router/planner/planner_brute_force.h"
 #include "tests/routing_fixture.h"
 
 namespace evr {
 namespace {
 
-constexpr Strategy kStrategies[] = {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80,
-                                    Strategy::kFullCharge, Strategy::kFastest,  Strategy::kEconomic};
+constexpr Strategy kStrategies[] = {Strategy::kAdaptive,   Strategy::kMinCharge, Strategy::kCharge80,
+                                    Strategy::kFullCharge, Strategy::kFastest,   Strategy::kEconomic};
 
 // Fixed waits per station (time-independent, so the reference's label pruning is exact).
 class StationWaits final : public WaitingOracle {
@@ -36,7 +38,8 @@ TEST_CASE("Planner vs brute force on small random networks", "[planner][brute]")
   int compared = 0, with_stops = 0;
   for (uint32_t seed = 21; seed <= 24; ++seed) {
     const RoadNetwork network = testing::RandomNetwork(seed, 8, 6);
-    auto f = testing::PrepareRouting(network, SpeedLevelCaps(*BuiltinProfile("autobahn")), "brute" + std::to_string(seed));
+    auto f =
+        testing::PrepareRouting(network, SpeedLevelCaps(*BuiltinProfile("autobahn")), "brute" + std::to_string(seed));
     REQUIRE(f != nullptr);
     const RoadNetworkView& n = f->data.network;
     std::vector<uint32_t> all(n.station_count());

@@ -3,18 +3,19 @@
 // estimates weighed at once: the same plans, bit for bit.
 #include "router/planner/planner_open_list.h"
 
-#include <catch2/catch.hpp>
 #include <random>
 #include <set>
 #include <string>
 #include <tuple>
 #include <vector>
 
-#include "router/planner/planner.h"
+#include <catch2/catch.hpp>
+
 #include "router/network/speed_levels.h"
+#include "router/planner/planner.h"
 #include "tests/map_fixtures.h"
-#include "tests/routing_fixture.h"
 #include "tests/router/planner/plan_compare.h"
+#include "tests/routing_fixture.h"
 
 namespace evr {
 namespace {
@@ -90,7 +91,8 @@ TEST_CASE("PlannerOpenList pops in the order of one heap holding every entry", "
       const Ref want = *ref.begin();
       ref.erase(ref.begin());
       const PlannerOpenList::Entry got = open.Pop();
-      CHECK(std::tie(got.key, got.node, got.parent) == std::tie(std::get<0>(want), std::get<1>(want), std::get<2>(want)));
+      CHECK(std::tie(got.key, got.node, got.parent) ==
+            std::tie(std::get<0>(want), std::get<1>(want), std::get<2>(want)));
     }
     CHECK(open.empty());
     CHECK(pops > 50);
@@ -100,7 +102,6 @@ TEST_CASE("PlannerOpenList pops in the order of one heap holding every entry", "
 using testing::CheckSamePlan;
 using testing::HashOracle;
 using testing::kStrategies;
-
 
 // Plans with deferred estimates and with estimates weighed at once, for random trips; returns
 // how many were compared and how many of those stop to charge. Deferring must also weigh fewer
@@ -121,7 +122,8 @@ std::pair<int, int> CompareDeferral(const RoutingData& data, uint32_t seed, int 
     req.departure_s = start(rng);
     req.vehicle = GenericVehicle(battery(rng));
     for (Strategy s : kStrategies) {
-      for (const WaitingOracle* oracle : {static_cast<const WaitingOracle*>(&zero), static_cast<const WaitingOracle*>(&hash)}) {
+      for (const WaitingOracle* oracle :
+           {static_cast<const WaitingOracle*>(&zero), static_cast<const WaitingOracle*>(&hash)}) {
         req.strategy = s;
         INFO("seed " << seed << " trip " << i << " " << StrategyName(s) << (oracle == &zero ? " zero" : " hash"));
         req.defer_estimates = true;

@@ -1,8 +1,9 @@
 // Plans from a data set with station pairs (exact station-to-station sets by sweeps) are the
 // plans from station trees alone: the same stops, charging and times, bit for bit.
-#include <catch2/catch.hpp>
 #include <random>
 #include <string>
+
+#include <catch2/catch.hpp>
 
 #include "router/import/profile.h"
 #include "router/network/speed_levels.h"
@@ -16,8 +17,8 @@ namespace evr {
 namespace {
 
 // Random trips under every strategy and both oracles; returns how many plans stop to charge.
-int ComparePlans(const RoutingData& with_pairs, const RoutingData& trees_only, uint32_t seed, int trips,
-                 double min_kwh, double max_kwh) {
+int ComparePlans(const RoutingData& with_pairs, const RoutingData& trees_only, uint32_t seed, int trips, double min_kwh,
+                 double max_kwh) {
   Planner pairs_planner(with_pairs), trees_planner(trees_only);
   std::mt19937 rng(seed);
   std::uniform_int_distribution<uint32_t> node(0, with_pairs.network.node_count() - 1);
@@ -34,7 +35,8 @@ int ComparePlans(const RoutingData& with_pairs, const RoutingData& trees_only, u
     req.vehicle = GenericVehicle(battery(rng));
     req.with_paths = i % 2 == 0;
     for (Strategy s : testing::kStrategies) {
-      for (const WaitingOracle* oracle : {static_cast<const WaitingOracle*>(&zero), static_cast<const WaitingOracle*>(&hash)}) {
+      for (const WaitingOracle* oracle :
+           {static_cast<const WaitingOracle*>(&zero), static_cast<const WaitingOracle*>(&hash)}) {
         req.strategy = s;
         INFO("seed " << seed << " trip " << i << " " << StrategyName(s) << (oracle == &zero ? " zero" : " hash"));
         const absl::StatusOr<Plan> a = pairs_planner.PlanTrip(req, *oracle);
@@ -58,7 +60,8 @@ TEST_CASE("Planner: station pairs give the plans of station trees on random netw
   for (uint32_t seed = 41; seed <= 43; ++seed) {
     const RoadNetwork network = testing::RandomNetwork(seed, 10, 10);
     const std::vector<float> caps = SpeedLevelCaps(*BuiltinProfile("autobahn"));
-    auto pairs = testing::PrepareRouting(network, caps, "planner_pairs" + std::to_string(seed), 100'000'000, 100'000'000);
+    auto pairs =
+        testing::PrepareRouting(network, caps, "planner_pairs" + std::to_string(seed), 100'000'000, 100'000'000);
     auto trees = testing::PrepareRouting(network, caps, "planner_trees" + std::to_string(seed), 100'000'000);
     REQUIRE(pairs != nullptr);
     REQUIRE(trees != nullptr);

@@ -2,24 +2,25 @@
 // networks and the real Germany skeleton: every plan must be feasible and add up.
 #include "router/planner/planner.h"
 
-#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
 
+#include <catch2/catch.hpp>
+
 #include "router/base/geo.h"
-#include "router/storage/network_io.h"
 #include "router/network/speed_levels.h"
+#include "router/storage/network_io.h"
 #include "tests/map_fixtures.h"
 #include "tests/routing_fixture.h"
 
 namespace evr {
 namespace {
 
-constexpr Strategy kStrategies[] = {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80,
-                                    Strategy::kFullCharge, Strategy::kFastest,  Strategy::kEconomic};
+constexpr Strategy kStrategies[] = {Strategy::kAdaptive,   Strategy::kMinCharge, Strategy::kCharge80,
+                                    Strategy::kFullCharge, Strategy::kFastest,   Strategy::kEconomic};
 
 using Fixture = testing::PreparedRouting;
 
@@ -92,7 +93,8 @@ void CheckFeasible(const RoutingData& data, ParetoRouter& router, const PlanRequ
     INFO("leg " << i);
     // The leg is one of the Pareto routes between its ends, and its energy is that route's.
     bool found = leg.from_node == leg.to_node && leg.cost == Cost{};  // the empty leg before an origin stop
-    for (const ParetoRoute& r : router.Routes(leg.from_node, leg.to_node)) found |= r.cost == leg.cost && r.level == leg.level;
+    for (const ParetoRoute& r : router.Routes(leg.from_node, leg.to_node))
+      found |= r.cost == leg.cost && r.level == leg.level;
     CHECK(found);
     CHECK(leg.soc_start <= 1 + eps);
     CHECK(leg.soc_end >= reserve - eps);
@@ -370,7 +372,9 @@ class HashOracle final : public WaitingOracle {
  public:
   void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override {
     for (size_t i = 0; i < queries.size(); ++i) {
-      wait_s[i] = static_cast<double>((queries[i].station * 7919u + static_cast<uint32_t>(queries[i].arrival_s) / 600) % 5) * 300;
+      wait_s[i] =
+          static_cast<double>((queries[i].station * 7919u + static_cast<uint32_t>(queries[i].arrival_s) / 600) % 5) *
+          300;
     }
   }
 };
@@ -554,7 +558,9 @@ TEST_CASE("Planner: 300-500 km trips on the Germany skeleton are feasible for ea
   std::uniform_int_distribution<uint32_t> node(0, n.node_count() - 1);
   std::vector<bool> is_station(n.node_count(), false);
   for (uint32_t s : n.station_node) is_station[s] = true;
-  auto coord = [&](uint32_t v) { return LatLon{n.node_coord[v].lat / kCoordinateScale, n.node_coord[v].lon / kCoordinateScale}; };
+  auto coord = [&](uint32_t v) {
+    return LatLon{n.node_coord[v].lat / kCoordinateScale, n.node_coord[v].lon / kCoordinateScale};
+  };
   int trips = 0, stops = 0;
   while (trips < 20) {
     const uint32_t a = node(rng), b = node(rng);
@@ -677,8 +683,7 @@ TEST_CASE("Planner: a trip that starts at a station may charge there first or dr
 }
 
 TEST_CASE("Planner: excluded stations are never used", "[planner]") {
-  const RoadNetwork network =
-      Line({{"slow", "", "", {49.001, 8.5}, 2, 22}, {"fast", "", "", {48.999, 8.5}, 2, 150}});
+  const RoadNetwork network = Line({{"slow", "", "", {49.001, 8.5}, 2, 22}, {"fast", "", "", {48.999, 8.5}, 2, 150}});
   auto f = Prepare(network, Caps(), "excluded");
   const RoadNetworkView& n = f->data.network;
   const uint32_t slow = NearestStation(n, {49.001, 8.5}), fast = NearestStation(n, {48.999, 8.5});

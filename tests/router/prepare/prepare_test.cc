@@ -43,8 +43,8 @@ TEST_CASE("PrepareDataSet writes a data set the router can load, and logs what i
   const PrepareLog log = [&](bool warning, const std::string& m) { (warning ? warnings : info).push_back(m); };
   REQUIRE(PrepareDataSet(o, log).ok());
   CHECK(warnings.empty());
-  CHECK(std::find_if(info.begin(), info.end(), [](const std::string& m) { return m.find("road ways kept") != m.npos; }) !=
-        info.end());
+  CHECK(std::find_if(info.begin(), info.end(),
+                     [](const std::string& m) { return m.find("road ways kept") != m.npos; }) != info.end());
 
   absl::StatusOr<DataSet> ds = DataSet::Open(o.out);
   REQUIRE(ds.ok());

@@ -1,7 +1,8 @@
 #include "router/search/boa_star.h"
 
-#include <catch2/catch.hpp>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "router/import/profile.h"
 #include "router/network/speed_levels.h"

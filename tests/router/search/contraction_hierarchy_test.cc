@@ -1,10 +1,11 @@
 #include "router/search/contraction_hierarchy.h"
 
-#include <catch2/catch.hpp>
 #include <random>
 
-#include "router/search/reference_search.h"
+#include <catch2/catch.hpp>
+
 #include "router/precompute/ch_build.h"
+#include "router/search/reference_search.h"
 #include "router/storage/routing_sections.h"
 #include "tests/map_fixtures.h"
 

@@ -1,11 +1,12 @@
 #include "router/search/pareto_ch.h"
 
-#include <catch2/catch.hpp>
 #include <random>
 
-#include "router/search/reference_search.h"
+#include <catch2/catch.hpp>
+
 #include "router/network/speed_levels.h"
 #include "router/precompute/pareto_ch_build.h"
+#include "router/search/reference_search.h"
 #include "router/storage/routing_sections.h"
 #include "tests/map_fixtures.h"
 
@@ -95,8 +96,8 @@ TEST_CASE("Pareto CH: epsilon-Pareto sets cover every exact point within 1 + eps
     for (int i = 0; i < 40; ++i) {
       const uint32_t s = node(rng), t = node(rng);
       const std::vector<Cost> exact = Costs(ReferenceParetoSearch(View(n), s, t));
-      for (const std::vector<Cost>& approx :
-           {query.Run(s, t, kInfDistance, epsilon), Costs(ReferenceParetoSearch(View(n), s, t, kInfDistance, epsilon))}) {
+      for (const std::vector<Cost>& approx : {query.Run(s, t, kInfDistance, epsilon),
+                                              Costs(ReferenceParetoSearch(View(n), s, t, kInfDistance, epsilon))}) {
         for (const Cost& e : exact) {
           bool covered = false;
           for (const Cost& a : approx) covered = covered || Covers(a, e, epsilon);
@@ -134,7 +135,8 @@ TEST_CASE("Pareto CH: the reference Pareto set on the real maps, per speed level
           INFO(map.name << " cap " << cap << " pair " << i << ": " << s << " -> " << t);
           const std::vector<Cost> got = query.Run(s, t);
           REQUIRE(got == Costs(ReferenceParetoSearch(level.view(), s, t)));
-          for (size_t k = 0; k < got.size(); ++k) REQUIRE(ResumPath(level.view(), tails, query.Path(k), s, t) == got[k]);
+          for (size_t k = 0; k < got.size(); ++k)
+            REQUIRE(ResumPath(level.view(), tails, query.Path(k), s, t) == got[k]);
         }
       }
     }

@@ -2,15 +2,16 @@
 // written to a data set, loaded back, and checked against the plain reference searches.
 #include "router/search/routing_data.h"
 
-#include <catch2/catch.hpp>
 #include <filesystem>
 #include <random>
 
-#include "router/storage/network_io.h"
-#include "router/search/pareto_router.h"
-#include "router/search/reference_search.h"
+#include <catch2/catch.hpp>
+
 #include "router/network/speed_levels.h"
 #include "router/precompute/precompute_routing.h"
+#include "router/search/pareto_router.h"
+#include "router/search/reference_search.h"
+#include "router/storage/network_io.h"
 #include "router/storage/routing_sections.h"
 #include "tests/map_fixtures.h"
 

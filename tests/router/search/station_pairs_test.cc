@@ -1,8 +1,9 @@
 #include "router/search/station_pairs.h"
 
-#include <catch2/catch.hpp>
 #include <filesystem>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "router/import/profile.h"
 #include "router/network/speed_levels.h"
@@ -49,8 +50,7 @@ void CheckPairs(const RoadNetwork& network, const std::vector<float>& caps, uint
               CostsAndLevels(ReferenceParetoRoutes(levels, n.station_node[a], n.station_node[b], budget)));
     }
     for (const ParetoRoute& r : got) {
-      REQUIRE(testing::ResumPath(n, tails, r.steps, n.station_node[a], n.station_node[b]) ==
-              r.cost);
+      REQUIRE(testing::ResumPath(n, tails, r.steps, n.station_node[a], n.station_node[b]) == r.cost);
     }
     points += got.size();
   }

@@ -1,9 +1,10 @@
 #include "router/storage/dataset.h"
 
-#include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include <catch2/catch.hpp>
 
 #include "router/build/network_build.h"
 #include "router/storage/network_io.h"

@@ -1,19 +1,19 @@
 // The synthetic country generator: its proximity graphs against brute force, and a small
 // generated country read back through the real import path (OsmImporter + BuildNetwork).
-#include <catch2/catch.hpp>
-
-#include <unistd.h>
+#include "router/synth/synth.h"
 
 #include <filesystem>
 #include <random>
 #include <set>
 
-#include "router/storage/dataset.h"
-#include "router/model/energy_model.h"
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
 #include "router/build/network_build.h"
-#include "router/network/network_summary.h"
 #include "router/import/osm_import.h"
-#include "router/synth/synth.h"
+#include "router/model/energy_model.h"
+#include "router/network/network_summary.h"
+#include "router/storage/dataset.h"
 
 namespace evr {
 namespace {

@@ -1,10 +1,11 @@
 #include "router/tools/flags.h"
 
-#include <catch2/catch.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <catch2/catch.hpp>
 
 namespace evr {
 namespace {
@@ -65,8 +66,8 @@ TEST_CASE("Flags: a negative number is a value, not a flag") {
 TEST_CASE("Flags: bad command lines exit 2, --help and --version exit 0") {
   Parsed p;
   CHECK(Parse({"--bogus"}, &p) == 2);
-  CHECK(Parse({"a", "b", "c"}, &p) == 2);          // one positional too many
-  CHECK(Parse({"--out"}, &p) == 2);                // a value is missing
+  CHECK(Parse({"a", "b", "c"}, &p) == 2);           // one positional too many
+  CHECK(Parse({"--out"}, &p) == 2);                 // a value is missing
   CHECK(Parse({"--export-dimacs", "x"}, &p) == 2);  // one of two values
   CHECK(Parse({"--km", "nan"}, &p) == 2);
   CHECK(Parse({"--km", "101"}, &p) == 2);

@@ -113,6 +113,29 @@ inline Cost ResumPath(const RoadNetworkView& n, const std::vector<uint32_t>& tai
   return c;
 }
 
+// The costs of paths, in their order.
+inline std::vector<Cost> PathCosts(const std::vector<ParetoPath>& paths) {
+  std::vector<Cost> c;
+  for (const ParetoPath& p : paths) c.push_back(p.cost);
+  return c;
+}
+
+// Runs `check(map, network)` on every real map that is present, one DYNAMIC_SECTION each; a map
+// whose file is missing is a warning, not a failure.
+template <typename Fn>
+void ForEachRealMap(Fn&& check) {
+  for (const RealMap& map : kRealMaps) {
+    DYNAMIC_SECTION(map.name) {
+      const std::optional<RoadNetwork> n = LoadRealMap(map);
+      if (!n) {
+        WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
+        continue;
+      }
+      check(map, *n);
+    }
+  }
+}
+
 }  // namespace evr::testing
 
 #endif  // EVROUTE_TESTS_MAP_FIXTURES_H_

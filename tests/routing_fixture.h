@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "router/precompute/precompute_routing.h"
+#include "router/search/pareto_router.h"
 #include "router/search/routing_data.h"
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
@@ -46,6 +47,13 @@ inline std::unique_ptr<PreparedRouting> PrepareRouting(const RoadNetwork& networ
   if (!data.ok()) return nullptr;
   f->data = *std::move(data);
   return f;
+}
+
+// A route set as (cost, level) pairs, for comparing sets from different searches.
+inline std::vector<std::pair<Cost, uint32_t>> CostsAndLevels(const std::vector<ParetoRoute>& routes) {
+  std::vector<std::pair<Cost, uint32_t>> out;
+  for (const ParetoRoute& r : routes) out.emplace_back(r.cost, r.level);
+  return out;
 }
 
 }  // namespace evr::testing

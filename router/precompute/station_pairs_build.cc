@@ -9,21 +9,15 @@
 #include <vector>
 
 #include "router/network/speed_levels.h"
+#include "router/precompute/station_rows.h"
 #include "router/search/pareto_sweep.h"
 
 namespace evr {
 namespace {
 
-// One station's row: its targets and their encoded sets.
-struct Row {
-  std::vector<uint32_t> targets;
-  std::vector<uint8_t> bytes;
-  std::vector<uint64_t> ends;  // end offset of each target's bytes within `bytes`
-};
-
 // The sets from station `from` to every other station, from one sweep per level.
 void SweepRow(const RoadNetworkView& network, std::vector<ParetoSweep>& sweeps, uint32_t from, uint64_t budget,
-              Row* row, uint64_t* labels, uint64_t* points) {
+              StationRow* row, uint64_t* labels, uint64_t* points) {
   for (ParetoSweep& sweep : sweeps) {
     sweep.Run(network.station_node[from], budget);
     *labels += sweep.last_labels();
@@ -60,7 +54,7 @@ StationPairsData BuildStationPairs(const RoadNetworkView& network, std::span<con
   const uint32_t stations = network.station_count();
   std::vector<LevelNetwork> levels;
   for (float cap : level_caps) levels.emplace_back(network, cap);
-  std::vector<Row> rows(stations);
+  std::vector<StationRow> rows(stations);
   std::atomic<uint32_t> next{0}, done{0};
   std::atomic<uint64_t> labels{0}, points{0};
   std::mutex progress_mutex;
@@ -87,16 +81,7 @@ StationPairsData BuildStationPairs(const RoadNetworkView& network, std::span<con
 
   StationPairsData data;
   data.budget_mwh = {energy_budget_mwh};
-  data.first_pair.push_back(0);
-  data.first_byte.push_back(0);
-  for (Row& row : rows) {
-    const uint64_t base = data.bytes.size();
-    data.pair_target.insert(data.pair_target.end(), row.targets.begin(), row.targets.end());
-    data.bytes.insert(data.bytes.end(), row.bytes.begin(), row.bytes.end());
-    for (uint64_t end : row.ends) data.first_byte.push_back(base + end);
-    data.first_pair.push_back(static_cast<uint32_t>(data.pair_target.size()));
-    row = Row();
-  }
+  ConcatenateRows(rows, &data);
   if (stats) {
     stats->labels = labels;
     stats->points = points;

@@ -6,23 +6,20 @@
 #include <thread>
 #include <tuple>
 
+#include "router/precompute/station_rows.h"
+
 namespace evr {
 
 StationTableData BuildStationTable(std::span<const StationTreesView> levels, int threads,
                                    const ProgressCallback& progress) {
   const uint32_t stations = levels.empty() ? 0 : levels[0].station_count();
-  struct Row {
-    std::vector<uint32_t> targets;
-    std::vector<uint8_t> bytes;
-    std::vector<uint64_t> ends;  // end offset of each target's bytes within `bytes`
-  };
-  std::vector<Row> rows(stations);
+  std::vector<StationRow> rows(stations);
   std::atomic<uint32_t> next{0}, done{0};
   std::mutex progress_mutex;
   auto worker = [&] {
     std::vector<std::tuple<Cost, uint32_t>> points;
     for (uint32_t a = next++; a < stations; a = next++) {
-      Row& row = rows[a];
+      StationRow& row = rows[a];
       for (uint32_t b = 0; b < stations; ++b) {
         if (a == b) continue;
         points.clear();
@@ -48,16 +45,7 @@ StationTableData BuildStationTable(std::span<const StationTreesView> levels, int
   Report(progress, "station table", 1);
 
   StationTableData data;
-  data.first_pair.push_back(0);
-  data.first_byte.push_back(0);
-  for (Row& row : rows) {
-    const uint64_t base = data.bytes.size();
-    data.pair_target.insert(data.pair_target.end(), row.targets.begin(), row.targets.end());
-    data.bytes.insert(data.bytes.end(), row.bytes.begin(), row.bytes.end());
-    for (uint64_t end : row.ends) data.first_byte.push_back(base + end);
-    data.first_pair.push_back(static_cast<uint32_t>(data.pair_target.size()));
-    row = Row();
-  }
+  ConcatenateRows(rows, &data);
   return data;
 }
 

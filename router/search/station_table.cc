@@ -8,29 +8,9 @@
 #include <tuple>
 
 #include "absl/strings/str_cat.h"
+#include "router/base/varint.h"
 
 namespace evr {
-namespace {
-
-void PutVarint(uint64_t v, std::vector<uint8_t>* out) {
-  while (v >= 0x80) {
-    out->push_back(static_cast<uint8_t>(v | 0x80));
-    v >>= 7;
-  }
-  out->push_back(static_cast<uint8_t>(v));
-}
-
-uint64_t GetVarint(std::span<const uint8_t> bytes, size_t* pos) {
-  uint64_t v = 0;
-  for (int shift = 0; *pos < bytes.size(); shift += 7) {
-    const uint8_t b = bytes[(*pos)++];
-    v |= uint64_t{b & 0x7fu} << shift;
-    if ((b & 0x80) == 0) break;
-  }
-  return v;
-}
-
-}  // namespace
 
 void EncodeTableLabels(const std::vector<TableLabel>& labels, std::vector<uint8_t>* out) {
   PutVarint(labels.size(), out);

@@ -14,6 +14,7 @@
 #include "router/network/speed_levels.h"
 #include "router/storage/network_io.h"
 #include "tests/map_fixtures.h"
+#include "tests/router/planner/plan_compare.h"
 #include "tests/routing_fixture.h"
 
 namespace evr {
@@ -367,17 +368,7 @@ TEST_CASE("Planner: unreachable trips say why and end", "[planner]") {
   }
 }
 
-// Waits that depend on station and arrival time, so that the oracle's answers matter.
-class HashOracle final : public WaitingOracle {
- public:
-  void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override {
-    for (size_t i = 0; i < queries.size(); ++i) {
-      wait_s[i] =
-          static_cast<double>((queries[i].station * 7919u + static_cast<uint32_t>(queries[i].arrival_s) / 600) % 5) *
-          300;
-    }
-  }
-};
+using testing::HashOracle;
 
 TEST_CASE("Planner: every plan is feasible on random networks", "[planner]") {
   int ok = 0, with_stops = 0;

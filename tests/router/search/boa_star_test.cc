@@ -12,12 +12,6 @@
 namespace evr {
 namespace {
 
-std::vector<Cost> Costs(const std::vector<ParetoPath>& paths) {
-  std::vector<Cost> c;
-  for (const ParetoPath& p : paths) c.push_back(p.cost);
-  return c;
-}
-
 // BOA* against the plain multi-label search on `pairs` random pairs: the same costs, and every
 // path re-sums to its cost from source to target.
 void CheckAgainstReference(const RoadNetworkView& n, int pairs, uint32_t seed, uint64_t budget = kInfDistance,
@@ -31,7 +25,7 @@ void CheckAgainstReference(const RoadNetworkView& n, int pairs, uint32_t seed, u
     const uint32_t s = node(rng), t = node(rng);
     INFO("pair " << i << ": " << s << " -> " << t << ", budget " << budget);
     const std::vector<ParetoPath> got = search.Run(s, t, budget);
-    REQUIRE(Costs(got) == Costs(ReferenceParetoSearch(n, s, t, budget)));
+    REQUIRE(testing::PathCosts(got) == testing::PathCosts(ReferenceParetoSearch(n, s, t, budget)));
     for (const ParetoPath& p : got) REQUIRE(testing::ResumPath(n, tails, p.steps, s, t) == p.cost);
     points += got.size();
   }
@@ -65,27 +59,20 @@ TEST_CASE("BOA*: source = target and unreachable targets", "[boa]") {
   for (uint32_t v = 0; v < n.node_count(); ++v) {
     if (in_degree[v] == 0 && v != 0) {
       CHECK(search.Run(0, v).empty());
-      CHECK(Costs(ReferenceParetoSearch(View(n), 0, v)).empty());
+      CHECK(testing::PathCosts(ReferenceParetoSearch(View(n), 0, v)).empty());
     }
   }
 }
 
 // Per speed level, as the router searches real maps (speed_levels.h explains why).
 TEST_CASE("BOA*: the reference Pareto set on the real maps, per speed level", "[boa][real]") {
-  for (const testing::RealMap& map : testing::kRealMaps) {
-    DYNAMIC_SECTION(map.name) {
-      const std::optional<RoadNetwork> n = testing::LoadRealMap(map);
-      if (!n) {
-        WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
-        continue;
-      }
-      for (float cap : SpeedLevelCaps(*BuiltinProfile(map.profile))) {
-        const LevelNetwork level(View(*n), cap);
-        INFO(map.name << " cap " << cap);
-        CheckAgainstReference(level.view(), 40, 13);
-      }
+  testing::ForEachRealMap([](const testing::RealMap& map, const RoadNetwork& n) {
+    for (float cap : SpeedLevelCaps(*BuiltinProfile(map.profile))) {
+      const LevelNetwork level(View(n), cap);
+      INFO(map.name << " cap " << cap);
+      CheckAgainstReference(level.view(), 40, 13);
     }
-  }
+  });
 }
 
 }  // namespace

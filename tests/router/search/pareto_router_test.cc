@@ -12,12 +12,6 @@
 namespace evr {
 namespace {
 
-std::vector<std::pair<Cost, uint32_t>> CostsAndLevels(const std::vector<ParetoRoute>& routes) {
-  std::vector<std::pair<Cost, uint32_t>> out;
-  for (const ParetoRoute& r : routes) out.emplace_back(r.cost, r.level);
-  return out;
-}
-
 // Node-to-node routes by BOA* (with the CHs' bounds) and by the Pareto CH are the reference's,
 // levels included, and BOA*'s paths drive their costs.
 void CheckNodePairs(const RoadNetwork& network, const std::vector<float>& caps, const std::string& name, int pairs,
@@ -43,9 +37,9 @@ void CheckNodePairs(const RoadNetwork& network, const std::vector<float>& caps, 
     if (i % 3 != 2) t = node(rng);
     INFO(name << ": " << s << " -> " << t << ", budget " << budget);
     const std::vector<ParetoRoute> got = boa.Routes(s, t, budget, 0, /*with_paths=*/true);
-    const auto want = CostsAndLevels(ReferenceParetoRoutes(levels, s, t, budget));
-    REQUIRE(CostsAndLevels(got) == want);
-    REQUIRE(CostsAndLevels(ch.Routes(s, t, budget)) == want);
+    const auto want = testing::CostsAndLevels(ReferenceParetoRoutes(levels, s, t, budget));
+    REQUIRE(testing::CostsAndLevels(got) == want);
+    REQUIRE(testing::CostsAndLevels(ch.Routes(s, t, budget)) == want);
     for (const ParetoRoute& r : got) REQUIRE(testing::ResumPath(n, tails, r.steps, s, t) == r.cost);
     points += got.size();
   }
@@ -61,16 +55,9 @@ TEST_CASE("Pareto router: BOA* and the Pareto CH give the reference sets on rand
 }
 
 TEST_CASE("Pareto router: BOA* and the Pareto CH give the reference sets on the real maps", "[router][real]") {
-  for (const testing::RealMap& map : testing::kRealMaps) {
-    DYNAMIC_SECTION(map.name) {
-      const std::optional<RoadNetwork> n = testing::LoadRealMap(map);
-      if (!n) {
-        WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
-        continue;
-      }
-      CheckNodePairs(*n, SpeedLevelCaps(*BuiltinProfile(map.profile)), "router_real", 30, 40'000'000);
-    }
-  }
+  testing::ForEachRealMap([](const testing::RealMap& map, const RoadNetwork& n) {
+    CheckNodePairs(n, SpeedLevelCaps(*BuiltinProfile(map.profile)), "router_real", 30, 40'000'000);
+  });
 }
 
 TEST_CASE("Pareto router: an interrupt stops BOA* with its status", "[router]") {

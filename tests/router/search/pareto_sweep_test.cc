@@ -12,12 +12,6 @@
 namespace evr {
 namespace {
 
-std::vector<Cost> Costs(const std::vector<ParetoPath>& paths) {
-  std::vector<Cost> c;
-  for (const ParetoPath& p : paths) c.push_back(p.cost);
-  return c;
-}
-
 // Sweeps from `sources` random nodes, forward and backward, and checks every node's set (or a
 // sample of `targets` nodes) against the reference one-to-one search, paths re-summed.
 void CheckAgainstReference(const RoadNetworkView& n, int sources, int targets, uint32_t seed, uint64_t budget) {
@@ -37,7 +31,7 @@ void CheckAgainstReference(const RoadNetworkView& n, int sources, int targets, u
         INFO("sweep " << i << (backward ? " backward" : " forward") << ": " << from << " -> " << to << ", budget "
                       << budget);
         const std::vector<Cost> got = sweep.CostsAt(t);
-        REQUIRE(got == Costs(ReferenceParetoSearch(n, from, to, budget)));
+        REQUIRE(got == testing::PathCosts(ReferenceParetoSearch(n, from, to, budget)));
         for (size_t k = 0; k < got.size(); ++k) {
           REQUIRE(testing::ResumPath(n, tails, sweep.PathAt(t, k), from, to) == got[k]);
         }
@@ -78,20 +72,13 @@ TEST_CASE("Pareto sweep: the start's own set is one empty path; reruns forget th
 }
 
 TEST_CASE("Pareto sweep: the reference sets on the real maps, per speed level", "[sweep][real]") {
-  for (const testing::RealMap& map : testing::kRealMaps) {
-    DYNAMIC_SECTION(map.name) {
-      const std::optional<RoadNetwork> n = testing::LoadRealMap(map);
-      if (!n) {
-        WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
-        continue;
-      }
-      for (float cap : SpeedLevelCaps(*BuiltinProfile(map.profile))) {
-        const LevelNetwork level(View(*n), cap);
-        INFO(map.name << " cap " << cap);
-        CheckAgainstReference(level.view(), 2, 40, 17, 30'000'000);
-      }
+  testing::ForEachRealMap([](const testing::RealMap& map, const RoadNetwork& n) {
+    for (float cap : SpeedLevelCaps(*BuiltinProfile(map.profile))) {
+      const LevelNetwork level(View(n), cap);
+      INFO(map.name << " cap " << cap);
+      CheckAgainstReference(level.view(), 2, 40, 17, 30'000'000);
     }
-  }
+  });
 }
 
 }  // namespace

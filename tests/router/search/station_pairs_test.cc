@@ -15,12 +15,6 @@
 namespace evr {
 namespace {
 
-std::vector<std::pair<Cost, uint32_t>> CostsAndLevels(const std::vector<ParetoRoute>& routes) {
-  std::vector<std::pair<Cost, uint32_t>> out;
-  for (const ParetoRoute& r : routes) out.emplace_back(r.cost, r.level);
-  return out;
-}
-
 // Every station pair: the pairs' sets equal the trees' and the reference's (costs and levels),
 // and the paths from pairs re-sum to their costs between the two stations' nodes.
 void CheckPairs(const RoadNetwork& network, const std::vector<float>& caps, uint64_t budget, const std::string& name,
@@ -44,10 +38,10 @@ void CheckPairs(const RoadNetwork& network, const std::vector<float>& caps, uint
     const uint32_t a = station(rng), b = station(rng);
     INFO(name << ": stations " << a << " -> " << b);
     const std::vector<ParetoRoute> got = pairs_router.StationRoutes(a, b, /*with_paths=*/true);
-    REQUIRE(CostsAndLevels(got) == CostsAndLevels(trees_router.StationRoutes(a, b)));
+    REQUIRE(testing::CostsAndLevels(got) == testing::CostsAndLevels(trees_router.StationRoutes(a, b)));
     if (a != b) {
-      REQUIRE(CostsAndLevels(got) ==
-              CostsAndLevels(ReferenceParetoRoutes(levels, n.station_node[a], n.station_node[b], budget)));
+      REQUIRE(testing::CostsAndLevels(got) ==
+              testing::CostsAndLevels(ReferenceParetoRoutes(levels, n.station_node[a], n.station_node[b], budget)));
     }
     for (const ParetoRoute& r : got) {
       REQUIRE(testing::ResumPath(n, tails, r.steps, n.station_node[a], n.station_node[b]) == r.cost);
@@ -65,17 +59,10 @@ TEST_CASE("Station pairs: the trees' and the reference's sets, with paths, on ra
 }
 
 TEST_CASE("Station pairs: the trees' and the reference's sets on the real maps", "[pairs][real]") {
-  for (const testing::RealMap& map : testing::kRealMaps) {
-    DYNAMIC_SECTION(map.name) {
-      const std::optional<RoadNetwork> n = testing::LoadRealMap(map);
-      if (!n) {
-        WARN("skipped: " << map.file << " not found under EVR_DATA_DIR");
-        continue;
-      }
-      if (n->station_count() == 0) continue;
-      CheckPairs(*n, SpeedLevelCaps(*BuiltinProfile(map.profile)), 30'000'000, "pairs_real", 60);
-    }
-  }
+  testing::ForEachRealMap([](const testing::RealMap& map, const RoadNetwork& n) {
+    if (n.station_count() == 0) return;
+    CheckPairs(n, SpeedLevelCaps(*BuiltinProfile(map.profile)), 30'000'000, "pairs_real", 60);
+  });
 }
 
 TEST_CASE("Station pairs: encoding round trip at the extremes of the varints", "[pairs]") {

@@ -3,6 +3,7 @@
 #include <optional>
 #include <random>
 
+#include "router/base/geo.h"
 #include "router/network/speed_levels.h"
 #include "router/precompute/pareto_ch_build.h"
 #include "router/precompute/precompute_routing.h"
@@ -62,15 +63,61 @@ void PreprocessingFigures(const RoutingData& data, int threads) {
   Figure("preprocessing peak rss", PeakRssBytes() / 1e6, "MB");
 }
 
+// Exact node-to-node sets with no budget between random nodes min_km..max_km apart (straight
+// line): the router's choice (BOA* or the Pareto CH) against the reference, each set compared.
+void NodePairFigures(const RoutingData& data, int count, double min_km, double max_km) {
+  const RoadNetworkView& n = data.network;
+  std::vector<LevelNetwork> levels;
+  for (float cap : data.level_caps) levels.emplace_back(n, cap);
+  ParetoRouter router(data);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<uint32_t> node(0, n.node_count() - 1);
+  std::vector<double> router_ms, reference_ms, sizes;
+  int unlike = 0;
+  for (int i = 0, tries = 0; i < count && tries < 1000 * count; ++tries) {
+    const uint32_t s = node(rng), t = node(rng);
+    const double km = HaversineM(FromFixed(n.node_coord[s]), FromFixed(n.node_coord[t])) / 1000;
+    if (km < min_km || km > max_km) continue;
+    ++i;
+    Stopwatch w1;
+    const std::vector<ParetoRoute> got = router.Routes(s, t);
+    router_ms.push_back(w1.Seconds() * 1000);
+    Stopwatch w2;
+    const std::vector<ParetoRoute> want = ReferenceParetoRoutes(levels, s, t);
+    reference_ms.push_back(w2.Seconds() * 1000);
+    unlike += SameCosts(got, want) ? 0 : 1;
+    sizes.push_back(static_cast<double>(want.size()));
+    std::fprintf(stderr, "\rnode pair %d/%d: %.0f km, %zu routes, router %.0f ms, reference %.0f ms", i, count, km,
+                 want.size(), router_ms.back(), reference_ms.back());
+  }
+  std::fprintf(stderr, "\n");
+  if (router_ms.empty()) return;
+  Figure("pareto node pairs", static_cast<double>(router_ms.size()), "");
+  Figure(router.UsesBoaStar() ? "pareto node pair router (boa*) median" : "pareto node pair router (ch) median",
+         Percentile(router_ms, 50), "ms");
+  Figure("pareto node pair router p99", Percentile(router_ms, 99), "ms");
+  Figure("pareto node pair reference median", Percentile(reference_ms, 50), "ms");
+  Figure("pareto node pair reference p99", Percentile(reference_ms, 99), "ms");
+  Figure("pareto node pair speedup vs reference (medians)", Percentile(reference_ms, 50) / Percentile(router_ms, 50),
+         "x");
+  Figure("pareto node pair set size median", Percentile(sizes, 50), "");
+  Figure("pareto node pair sets unlike the reference", unlike, "");
+}
+
 int BenchRouting(const std::vector<std::string>& args) {
   std::string path, preprocess = "yes";
-  int pairs = 1000, pareto_pairs = 200, threads = 2;
+  int pairs = 1000, pareto_pairs = 200, threads = 2, node_pairs = 0;
+  double min_km = 200, max_km = 400;
   Flags flags("evr-bench routing", BenchUsage("routing"));
   flags.String("--dataset", "FILE", &path, "the data set (required)");
   flags.Value("--pairs", "N", "one-to-one queries (default 1000)", IntIn(&pairs, 0, 100'000'000));
   flags.Value("--pareto-pairs", "N", "Pareto queries (default 200)", IntIn(&pareto_pairs, 0, 100'000'000));
   flags.Value("--threads", "N", "preprocessing threads (default 2)", IntIn(&threads, 1, 1024));
   flags.Value("--preprocess", "yes|no", "time the preprocessing too (default yes)", OneOf(&preprocess, {"yes", "no"}));
+  flags.Value("--node-pairs", "N", "exact node-to-node queries with no budget, router against reference (default 0)",
+              IntIn(&node_pairs, 0, 100'000));
+  flags.Value("--min-km", "KM", "node pairs at least this far apart (default 200)", NumberIn(&min_km, 0, 1e5));
+  flags.Value("--max-km", "KM", "and at most (default 400)", NumberIn(&max_km, 0, 1e5));
   if (std::optional<int> rc = flags.Parse(args)) return *rc;
   const std::unique_ptr<LoadedRouting> loaded = OpenRouting(path, "routing");
   if (!loaded) return path.empty() ? 2 : 1;
@@ -106,6 +153,8 @@ int BenchRouting(const std::vector<std::string>& args) {
     Figure("ch query settled nodes mean", settled / std::max(1, pairs), "");
     Figure("dijkstra query median", Percentile(dijkstra_micros, 50), "us");
   }
+
+  if (node_pairs > 0) NodePairFigures(*data, node_pairs, min_km, max_km);
 
   // Pareto queries between random stations: plain reference, Pareto CH + core, trees, table.
   if (n.station_count() < 2) return 0;

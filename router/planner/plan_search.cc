@@ -81,6 +81,7 @@ absl::StatusOr<Plan> Planner::PlanSearch::Run() {
     ++stats_.expanded;
     if (u == destination()) {
       Finish(u, &plan);
+      if (!interrupted_.ok()) return interrupted_;  // the legs' paths were cut short
       plan.stats = stats_;
       return plan;
     }
@@ -150,6 +151,7 @@ absl::StatusOr<bool> Planner::PlanSearch::TryDirectDrive(Plan* plan) {
   labels_[origin()].arrival_s = request_.departure_s;
   d.parent_soc_out = car_.initial_soc;
   Finish(destination(), plan);
+  if (!interrupted_.ok()) return interrupted_;  // the legs' paths were cut short
   return true;
 }
 
@@ -494,10 +496,11 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
   std::vector<ParetoRoute> routes;
   // Station pairs or trees answer station -> station within their budget; the ends' legs need
   // the trees.
-  const bool station_sets = router.station_sets_budget() >= budget_mwh;
+  const bool station_sets = router.station_sets_budget() > 0 && router.station_sets_budget() >= budget_mwh;
   const bool station_trees = !trees.empty() && trees[0].budget() >= budget_mwh;
   if (from < station_count_ && to < station_count_ && station_sets) {
     routes = router.StationRoutes(from, to, with_paths);
+    if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   } else if (from == origin() && to < station_count_ && station_trees && !with_paths) {
     if (!MakeTrees(origin_trees_, origin_trees_budget_, true, origin_node_, budget_mwh)) return {};
     routes = router.RoutesFromTrees(origin_trees_, to, budget_mwh);

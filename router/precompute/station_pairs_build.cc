@@ -80,7 +80,8 @@ StationPairsData BuildStationPairs(const RoadNetworkView& network, std::span<con
   Report(progress, "station pairs", 1);
 
   StationPairsData data;
-  data.budget_mwh = {energy_budget_mwh};
+  // The sweeps cut 32-bit energies just below 2^32 mWh: store what they covered.
+  data.budget_mwh = {std::min<uint64_t>(energy_budget_mwh, ParetoSweep::kMaxBudgetMwh)};
   ConcatenateRows(rows, &data);
   if (stats) {
     stats->labels = labels;

@@ -70,7 +70,8 @@ std::vector<ParetoPath> BoaStarSearch::RunWithBounds(uint32_t source, uint32_t t
 
 std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                               std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy) {
-  std::fill(settled_energy_.begin(), settled_energy_.end(), kInfDistance);
+  for (uint32_t v : touched_) settled_energy_[v] = kInfDistance;  // not O(n) per query
+  touched_.clear();
   labels_.clear();
   open_.clear();
   settled_ = 0;
@@ -97,6 +98,7 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, 
     const uint32_t v = label.node;
     const uint64_t e = label.cost.energy_mwh;
     if (e >= settled_energy_[v] || top.f_energy >= settled_energy_[target]) continue;
+    if (settled_energy_[v] == kInfDistance) touched_.push_back(v);
     settled_energy_[v] = e;
     ++settled_;
     if (v == target) {

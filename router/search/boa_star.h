@@ -68,11 +68,12 @@ class BoaStarSearch {
   // budget: a node the bounds leave at infinity cannot be on a path within the budget.
   void LowerBounds(uint32_t target, bool energy, uint64_t limit, std::vector<uint64_t>* bound);
 
-  const RoadNetworkView& network_;
+  RoadNetworkView network_;                            // spans only: a copy, so that a temporary view may be passed
   std::vector<uint32_t> first_in_, in_tail_, in_arc_;  // reverse adjacency
   std::vector<uint32_t> min_time_, min_energy_arc_;    // per arc, over its alternatives
   std::vector<uint64_t> h_time_, h_energy_;
   std::vector<uint64_t> settled_energy_;  // least energy settled per node
+  std::vector<uint32_t> touched_;         // nodes whose settled_energy_ is set
   std::vector<Label> labels_;
   std::vector<Open> open_;
   uint64_t settled_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "absl/strings/str_cat.h"
 #include "router/search/reference_search.h"
 
 namespace evr {
@@ -123,6 +124,7 @@ std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint
 }
 
 std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
+  interrupted_ = absl::OkStatus();
   // A station to itself: the empty route at level 0, as the trees answer.
   if (from_station == to_station) return {ParetoRoute{{0, 0}, 0, {}}};
   std::vector<ParetoRoute> routes;
@@ -137,15 +139,25 @@ std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_
     }
     if (!any) continue;
     // The level's own Pareto set within that energy holds every merged point of the level.
-    std::vector<ParetoPath> paths = Boa(level).Run(source, target, most);
+    BoaStarSearch& boa = Boa(level);
+    std::vector<ParetoPath> paths = boa.Run(source, target, most);
+    if (!boa.interrupted().ok()) {
+      interrupted_ = boa.interrupted();
+      return {};
+    }
     for (ParetoRoute& r : routes) {
       if (r.level != level) continue;
       const auto it = std::lower_bound(paths.begin(), paths.end(), r.cost,
                                        [](const ParetoPath& p, const Cost& c) { return p.cost < c; });
-      if (it != paths.end() && it->cost == r.cost) {
-        r.steps = std::move(it->steps);
-        MapToBase(level, &r.steps);
+      if (it == paths.end() || it->cost != r.cost) {
+        // The pairs were made from another network than this one: say so rather than return a
+        // route without its path.
+        interrupted_ = absl::DataLossError(absl::StrCat("station pairs ", from_station, " -> ", to_station,
+                                                        " hold a route the network does not have"));
+        return {};
       }
+      r.steps = std::move(it->steps);
+      MapToBase(level, &r.steps);
     }
   }
   return routes;

@@ -63,8 +63,9 @@ class ParetoRouter {
 
   uint32_t level_count() const { return static_cast<uint32_t>(levels_.size()); }
 
-  // Polled inside Routes(); after a stop, Routes() returns nothing and interrupted() says why
-  // (until the next call). StationRoutes() is a few microseconds and is never interrupted.
+  // Polled inside Routes() and, with paths from the station pairs, StationRoutes() (one BOA* per
+  // level); after a stop they return nothing and interrupted() says why (until the next call).
+  // Without paths StationRoutes() is a lookup and is never interrupted.
   void set_interrupt(const Interrupt* interrupt);
   const absl::Status& interrupted() const { return interrupted_; }
 

@@ -80,7 +80,7 @@ void ParetoSweep::Run(uint32_t node, uint64_t energy_budget_mwh, bool backward) 
   heap_size_ = 0;
   last_key_ = 0;
   last_backward_ = backward;
-  const uint32_t budget = static_cast<uint32_t>(std::min<uint64_t>(energy_budget_mwh, kNone - 1));
+  const uint64_t budget = std::min<uint64_t>(energy_budget_mwh, kMaxBudgetMwh);
   graph_ = backward ? &backward_ : &forward_;
   const Graph& g = *graph_;
 
@@ -101,9 +101,11 @@ void ParetoSweep::Run(uint32_t node, uint64_t energy_budget_mwh, bool backward) 
     const uint64_t time = e.key >> 32;
     for (uint32_t i = g.first[v]; i < g.first[v + 1]; ++i) {
       const Arc& a = g.arcs[i];
-      const uint32_t w_energy = energy + a.energy_mwh;
-      if (w_energy > budget || w_energy >= min_energy_[a.other]) continue;
-      Push({(time + a.time_ms) << 32 | w_energy, label, i});
+      // 64-bit sums: a corrupt arc near 2^32 must not wrap into a small key (the heap needs keys
+      // that only grow); times past 2^32 ms (49 days) are beyond any budget and are dropped.
+      const uint64_t w_energy = uint64_t{energy} + a.energy_mwh, w_time = time + a.time_ms;
+      if (w_energy > budget || w_energy >= min_energy_[a.other] || w_time > kNone) continue;
+      Push({w_time << 32 | w_energy, label, i});
     }
   }
 }

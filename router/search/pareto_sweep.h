@@ -24,6 +24,9 @@ namespace evr {
 // One object per thread; buffers are kept between runs.
 class ParetoSweep {
  public:
+  // Larger budgets are cut to this (energies are 32-bit here).
+  static constexpr uint64_t kMaxBudgetMwh = 0xfffffffe;
+
   explicit ParetoSweep(const RoadNetworkView& network);
 
   // Runs from `node` (forward: paths from it; backward: paths to it) with energy <= budget.

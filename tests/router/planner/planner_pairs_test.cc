@@ -1,10 +1,12 @@
 // Plans from a data set with station pairs (exact station-to-station sets by sweeps) are the
 // plans from station trees alone: the same stops, charging and times, bit for bit.
+#include <memory>
 #include <random>
 #include <string>
 
 #include <catch2/catch.hpp>
 
+#include "router/base/interrupt.h"
 #include "router/import/profile.h"
 #include "router/network/speed_levels.h"
 #include "router/planner/planner.h"
@@ -85,6 +87,54 @@ TEST_CASE("Planner: station pairs give the plans of station trees on the Germany
   REQUIRE(pairs != nullptr);
   REQUIRE(trees != nullptr);
   CHECK(ComparePlans(pairs->data, trees->data, 6, 6, 20, 40) > 30);
+}
+
+// Stops after a given number of polls: a deadline that passes at every possible point of a plan.
+class CountdownInterrupt final : public Interrupt {
+ public:
+  explicit CountdownInterrupt(int checks) : left_(checks) {}
+  absl::Status Check() const override {
+    return --left_ < 0 ? absl::DeadlineExceededError("countdown") : absl::OkStatus();
+  }
+
+ private:
+  mutable int left_;
+};
+
+TEST_CASE("Planner: a deadline while the legs' paths are found fails the plan, never drops a path",
+          "[planner][pairs]") {
+  const RoadNetwork network = testing::RandomNetwork(44, 30, 12);
+  auto pairs = testing::PrepareRouting(network, {0, 110, 90}, "planner_pairs_deadline", 100'000'000, 100'000'000);
+  REQUIRE(pairs != nullptr);
+  Planner planner(pairs->data);
+  const std::vector<uint32_t> tails = pairs->data.network.ComputeTails();
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<uint32_t> node(0, pairs->data.network.node_count() - 1);
+  int stopped = 0, finished = 0;
+  for (int trip = 0; trip < 6; ++trip) {
+    PlanRequest req;
+    req.origin = node(rng);
+    req.destination = node(rng);
+    req.vehicle = GenericVehicle(1.0);
+    req.with_paths = true;
+    for (int checks = 0; checks < 60; ++checks) {
+      INFO("trip " << trip << ", deadline after " << checks << " polls");
+      const CountdownInterrupt interrupt(checks);
+      req.interrupt = &interrupt;
+      const absl::StatusOr<Plan> plan = planner.PlanTrip(req, ZeroOracle());
+      if (!plan.ok()) {
+        CHECK(plan.status().code() == absl::StatusCode::kDeadlineExceeded);
+        ++stopped;
+        continue;
+      }
+      ++finished;
+      for (const PlanLeg& leg : plan->legs) {
+        REQUIRE(testing::ResumPath(pairs->data.network, tails, leg.steps, leg.from_node, leg.to_node) == leg.cost);
+      }
+    }
+  }
+  CHECK(stopped > 0);
+  CHECK(finished > 0);
 }
 
 }  // namespace

@@ -268,6 +268,48 @@ absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset)
   return view;
 }
 
+std::string CheckParetoChAgainstNetwork(const ParetoChView& ch, const RoadNetworkView& network) {
+  if (ch.node_count() != network.node_count()) return "node count differs from the network's";
+  const uint32_t alternatives = network.first_alternative.empty() ? 0 : network.first_alternative.back();
+  for (size_t i = 0; i < ch.unpack_first.size(); ++i) {
+    if (ch.unpack_second[i] != kNoParetoArc) continue;
+    if (ch.unpack_first[i] >= network.arc_count() || ch.unpack_alternative[i] >= alternatives) {
+      return absl::StrCat("arc ", i, " names a network arc or alternative that does not exist");
+    }
+  }
+  return "";
+}
+
+std::string CheckStationTrees(const StationTreesView& trees, const ParetoChView& ch) {
+  const size_t count = trees.first_node.empty() ? 0 : trees.first_node.size() - 1;
+  for (size_t t = 0; t < count; ++t) {
+    const uint32_t n0 = trees.first_node[t], n1 = trees.first_node[t + 1];
+    const uint32_t c0 = trees.first_cost[t], c1 = trees.first_cost[t + 1];
+    if (n1 < n0 || c1 < c0) return absl::StrCat("tree ", t, ": offsets fall");
+    const uint32_t labels = c1 - c0;
+    // Each tree's first_label holds n1 - n0 + 1 local offsets, starting at n0 + t.
+    const size_t f0 = size_t{n0} + t;
+    if (trees.first_label[f0] != 0 || trees.first_label[f0 + n1 - n0] != labels) {
+      return absl::StrCat("tree ", t, ": label offsets do not span its labels");
+    }
+    for (uint32_t k = n0; k < n1; ++k) {
+      if (trees.node_rank[k] >= ch.node_count() || (k > n0 && trees.node_rank[k] <= trees.node_rank[k - 1])) {
+        return absl::StrCat("tree ", t, ": node ranks out of range or unsorted");
+      }
+      if (trees.first_label[f0 + k - n0 + 1] < trees.first_label[f0 + k - n0]) {
+        return absl::StrCat("tree ", t, ": label offsets fall");
+      }
+    }
+    for (uint32_t c = c0; c < c1; ++c) {
+      if ((trees.parent[c] != kNoParetoArc && trees.parent[c] >= labels) ||
+          (trees.arc[c] != kNoParetoArc && trees.arc[c] >= ch.unpack_first.size())) {
+        return absl::StrCat("tree ", t, ": label ", c - c0, " has a parent or arc out of range");
+      }
+    }
+  }
+  return "";
+}
+
 absl::StatusOr<RoutingData> LoadRoutingData(const DataSet& dataset) {
   RoutingData data;
   absl::StatusOr<RoadNetworkView> network = NetworkFromDataSet(dataset);
@@ -287,6 +329,9 @@ absl::StatusOr<RoutingData> LoadRoutingData(const DataSet& dataset) {
   for (size_t level = 0; level < data.level_caps.size(); ++level) {
     absl::StatusOr<ParetoChView> pch = ParetoChFromDataSet(dataset, absl::StrCat("pch.", level));
     if (!pch.ok()) return pch.status();
+    if (std::string problem = CheckParetoChAgainstNetwork(*pch, data.network); !problem.empty()) {
+      return absl::DataLossError(absl::StrCat("Pareto CH 'pch.", level, "' is inconsistent: ", problem));
+    }
     data.pareto_ch.push_back(*pch);
     const std::string trees = absl::StrCat("trees.", level);
     if (dataset.Has(absl::StrCat(trees, ".first_node"))) {
@@ -294,6 +339,9 @@ absl::StatusOr<RoutingData> LoadRoutingData(const DataSet& dataset) {
       if (!view.ok()) return view.status();
       if (view->station_count() != data.network.station_count()) {
         return absl::DataLossError(absl::StrCat(trees, " does not match the stations"));
+      }
+      if (std::string problem = CheckStationTrees(*view, *pch); !problem.empty()) {
+        return absl::DataLossError(absl::StrCat("station trees '", trees, "' are inconsistent: ", problem));
       }
       data.trees.push_back(*view);
     }

@@ -5,6 +5,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "router/network/road_network.h"
 #include "router/search/contraction_hierarchy.h"
 #include "router/search/pareto_ch.h"
 #include "router/search/routing_data.h"
@@ -35,6 +36,11 @@ absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset)
 void AddStationPairsSections(const StationPairsData& pairs, DataSetWriter* writer);
 // Checks offsets, targets (below `station_count`, sorted per row) and sizes.
 absl::StatusOr<StationPairsView> StationPairsFromDataSet(const DataSet& dataset, uint32_t station_count);
+
+// Indices that only the network or the Pareto CH can check: a Pareto CH's original arcs and
+// alternatives; every tree's offsets, node ranks, parents and CH arcs. The first problem, or empty.
+std::string CheckParetoChAgainstNetwork(const ParetoChView& ch, const RoadNetworkView& network);
+std::string CheckStationTrees(const StationTreesView& trees, const ParetoChView& ch);
 
 // The network and every routing section of `dataset`, as views into it.
 absl::StatusOr<RoutingData> LoadRoutingData(const DataSet& dataset);

@@ -16,6 +16,7 @@
 #include "router/prepare/prepare.h"
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
+#include "router/storage/routing_sections.h"
 #include "router/tools/absl_fmt.h"
 #include "router/tools/flags.h"
 #include "router/tools/terminal_progress.h"
@@ -138,6 +139,11 @@ int PrintSummary(const std::string& path) {
   absl::StatusOr<RoadNetworkView> network = NetworkFromDataSet(*ds);
   if (!network.ok()) {
     spdlog::error("{}: {}", path, network.status().message());
+    return 1;
+  }
+  // Every routing section's indices too, as the servers check them at load.
+  if (absl::StatusOr<RoutingData> routing = LoadRoutingData(*ds); !routing.ok()) {
+    spdlog::error("{}: {}", path, routing.status().message());
     return 1;
   }
   absl::StatusOr<absl::string_view> meta = ds->GetText("meta");

@@ -16,7 +16,7 @@ evr_router_tests(import graphml_import_test.cc osm_import_test.cc profile_test.c
 evr_router_tests(build network_build_test.cc real_maps_test.cc)
 evr_router_tests(search boa_star_test.cc contraction_hierarchy_test.cc pareto_ch_test.cc pareto_sweep_test.cc
                  pareto_router_test.cc station_pairs_test.cc routing_data_test.cc)
-evr_router_tests(storage dataset_test.cc)
+evr_router_tests(storage dataset_test.cc routing_sections_test.cc)
 evr_router_tests(export network_export_test.cc route_geometry_test.cc)
 evr_router_tests(planner planner_test.cc planner_brute_force_test.cc planner_open_list_test.cc planner_pairs_test.cc)
 evr_router_tests(synth synth_test.cc)

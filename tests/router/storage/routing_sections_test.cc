@@ -2,10 +2,11 @@
 // section named (the two cases: a tree's label offset, a Pareto CH arc's network arc).
 #include "router/storage/routing_sections.h"
 
-#include <catch2/catch.hpp>
 #include <filesystem>
 #include <functional>
 #include <string>
+
+#include <catch2/catch.hpp>
 
 #include "router/network/metric.h"
 #include "router/precompute/ch_build.h"

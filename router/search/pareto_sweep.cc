@@ -9,7 +9,7 @@ ParetoSweep::Graph ParetoSweep::MakeGraph(const RoadNetworkView& n, bool backwar
   const uint32_t nodes = n.node_count();
   Graph g;
   g.first.assign(nodes + 1, 0);
-  steps->resize(n.first_alternative.empty() ? 0 : n.first_alternative.back());
+  if (steps != nullptr) steps->resize(n.first_alternative.empty() ? 0 : n.first_alternative.back());
   for (uint32_t u = 0; u < nodes; ++u) {
     for (uint32_t a = n.first_out[u]; a < n.first_out[u + 1]; ++a) {
       const uint32_t at = backward ? n.head[a] : u;
@@ -24,16 +24,15 @@ ParetoSweep::Graph ParetoSweep::MakeGraph(const RoadNetworkView& n, bool backwar
       const uint32_t at = backward ? n.head[a] : u, other = backward ? u : n.head[a];
       for (uint32_t k = n.first_alternative[a]; k < n.first_alternative[a + 1]; ++k) {
         g.arcs[fill[at]++] = {other, n.alternative_time_ms[k], n.alternative_energy_mwh[k], k};
-        (*steps)[k] = {a, k};
+        if (steps != nullptr) (*steps)[k] = {a, k};
       }
     }
   }
   return g;
 }
 
-ParetoSweep::ParetoSweep(const RoadNetworkView& network) {
+ParetoSweep::ParetoSweep(const RoadNetworkView& network) : network_(network) {
   forward_ = MakeGraph(network, false, &steps_);
-  backward_ = MakeGraph(network, true, &steps_);
   min_energy_.assign(network.node_count(), kNone);
   latest_.assign(network.node_count(), kNone);
 }
@@ -79,10 +78,10 @@ void ParetoSweep::Run(uint32_t node, uint64_t energy_budget_mwh, bool backward) 
   for (std::vector<Entry>& b : buckets_) b.clear();
   heap_size_ = 0;
   last_key_ = 0;
-  last_backward_ = backward;
   const uint64_t budget = std::min<uint64_t>(energy_budget_mwh, kMaxBudgetMwh);
-  graph_ = backward ? &backward_ : &forward_;
-  const Graph& g = *graph_;
+  if (backward && backward_.first.empty()) backward_ = MakeGraph(network_, true, nullptr);
+  last_backward_ = backward;
+  const Graph& g = graph();
 
   Push({0, kNone, node});
   Entry e;
@@ -125,7 +124,7 @@ std::vector<PathStep> ParetoSweep::PathAt(uint32_t node, size_t i) const {
   if (i >= labels.size()) return {};
   std::vector<PathStep> path;
   for (uint32_t l = labels[labels.size() - 1 - i]; label_parent_[l] != kNone; l = label_parent_[l]) {
-    path.push_back(steps_[graph_->arcs[label_arc_[l]].step]);
+    path.push_back(steps_[graph().arcs[label_arc_[l]].step]);
   }
   // Forward labels point back towards the start: reverse into driving order. Backward labels
   // point on towards the target, which is already driving order.

@@ -61,10 +61,13 @@ class ParetoSweep {
   void Push(const Entry& e);
   bool Pop(Entry* e);
 
-  Graph forward_, backward_;
+  RoadNetworkView network_;   // spans only; the backward graph is made from it on first use
+  Graph forward_, backward_;  // backward_ is empty until a backward run (the station pairs never make one)
   std::vector<PathStep> steps_;
+  // The last run's direction; a flag rather than a pointer to a member, so that moving a sweep
+  // (a vector of them growing) keeps it right.
   bool last_backward_ = false;
-  const Graph* graph_ = &forward_;
+  const Graph& graph() const { return last_backward_ ? backward_ : forward_; }
   // Radix heap (Ahuja et al.): bucket b holds keys whose highest bit differing from last_ is b-1.
   std::vector<Entry> buckets_[65];
   uint64_t last_key_ = 0;

@@ -36,7 +36,7 @@ constexpr char kUsage[] = R"(usage:
       [--exclude stations/N ...] [--csdb ADDR | --no-csdb] [--waits-fallback] [--scenario S]
       [--statistics] [--json] [--geojson FILE]
   evr-query [--router ADDR] pareto --from WAYPOINT --to WAYPOINT [--budget KWH] [--epsilon E]
-      [--json] [--geojson FILE]
+      [--costs-only] [--json] [--geojson FILE]
   evr-query [--router ADDR] info [--stations] [--json]
 
 WAYPOINT is LAT,LNG (snapped to the nearest road within 5 km), stations/N or nodes/N.
@@ -53,6 +53,7 @@ struct Args {
   std::map<std::string, std::string> values;
   std::vector<std::string> excluded;
   bool json = false, statistics = false, no_csdb = false, stations = false, waits_fallback = false;
+  bool costs_only = false;
 };
 
 absl::Status Usage(const std::string& message) { return absl::InvalidArgumentError(message); }
@@ -95,6 +96,7 @@ void AddFlags(Flags& flags, Args& a) {
   flags.Switch("--no-csdb", &a.no_csdb, true, "no waits");
   flags.Switch("--waits-fallback", &a.waits_fallback, true, "zero waits if --csdb cannot be reached");
   flags.Switch("--stations", &a.stations, true, "info: list the stations");
+  flags.Switch("--costs-only", &a.costs_only, true, "pareto: times and energies only (no lengths, no paths)");
   flags.Positional("COMMAND", "plan, pareto or info", [&a](const std::string& v) {
     a.command = v;
     return absl::OkStatus();
@@ -114,6 +116,7 @@ absl::Status CheckArgs(const Args& a) {
     return Usage("--scenario needs the CSDB (drop --no-csdb)");
   }
   if (a.values.count("--csdb") && a.no_csdb) return Usage("--csdb and --no-csdb exclude each other");
+  if (a.costs_only && a.values.count("--geojson")) return Usage("--costs-only leaves out the paths --geojson needs");
   return absl::OkStatus();
 }
 
@@ -302,7 +305,7 @@ void PrintPareto(const pb::ComputeParetoRoutesResponse& r) {
     std::printf("%-4d %9.1f %9s %9.2f %7s\n", i + 1, x.length_m() / 1000, Duration(x.duration_s()).c_str(),
                 x.energy_kwh(), x.max_speed_kmh() > 0 ? absl::StrFormat("%.0f", x.max_speed_kmh()).c_str() : "-");
   }
-  std::printf("search %.1f ms\n", r.stats().search_ms());
+  std::printf("search %.1f ms (%s)\n", r.stats().search_ms(), r.stats().search().c_str());
 }
 
 void PrintInfo(const pb::DatasetInfo& d) {
@@ -316,8 +319,10 @@ void PrintInfo(const pb::DatasetInfo& d) {
     absl::StrAppend(&caps, caps.empty() ? "" : ", ", c == 0 ? "free" : absl::StrCat(c));
   std::string presets;
   for (const std::string& p : d.vehicle_presets()) absl::StrAppend(&presets, presets.empty() ? "" : ", ", p);
-  std::printf("speed levels: %s\nstation trees: %s\nstation table: %s\nvehicle presets: %s\n", caps.c_str(),
-              d.has_station_trees() ? "yes" : "no", d.has_station_table() ? "yes" : "no", presets.c_str());
+  std::printf("speed levels: %s\nstation trees: %s\nstation table: %s\nstation pairs: %s\n", caps.c_str(),
+              d.has_station_trees() ? "yes" : "no", d.has_station_table() ? "yes" : "no",
+              d.has_station_pairs() ? "yes" : "no");
+  std::printf("station sets budget: %.1f kWh\nvehicle presets: %s\n", d.station_sets_budget_kwh(), presets.c_str());
   for (const pb::StationInfo& s : d.station_list()) {
     std::printf("%-14s %9.5f %9.5f node %-7u %2u points %6.1f kW\n", s.name().c_str(), s.location().lat(),
                 s.location().lng(), s.node(), s.charge_points(), s.max_power_kw());
@@ -362,6 +367,7 @@ int Run(int argc, char** argv) {
     }
     if (!bad.ok()) return flags.UsageError(bad.message());
     if (!geojson.empty()) req.mutable_geometry()->set_geojson(true);
+    req.set_costs_only(args.costs_only);
     pb::ComputeParetoRoutesResponse resp;
     if (grpc::Status s = stub->ComputeParetoRoutes(&ctx, req, &resp); !s.ok()) return Failed(s);
     if (args.json)

@@ -128,17 +128,19 @@ void FillSnapped(const Resolved& r, routerpb::SnappedWaypoint* out) {
   out->set_distance_m(r.distance_m);
 }
 
-// One route's numbers and, as asked, its geometry. Paths are always unpacked: the length needs them.
+// One route's numbers and, as asked, its geometry. Paths are unpacked unless the request wants
+// costs only: the length needs them.
 absl::Status FillRoute(const RoutingData& data, uint32_t source, const Cost& cost, uint32_t level,
-                       const std::vector<PathStep>& steps, const routerpb::GeometryOptions& geometry,
+                       const std::vector<PathStep>& steps, const routerpb::GeometryOptions& geometry, bool costs_only,
                        routerpb::Route* out) {
-  absl::StatusOr<RouteTrace> trace = TraceRoute(data.network, source, steps);
-  if (!trace.ok()) return absl::InternalError(absl::StrCat("route unpacking failed: ", trace.status().message()));
-  out->set_length_m(trace->length_m);
   out->set_duration_s(Seconds(cost.time_ms));
   out->set_energy_kwh(Kwh(cost.energy_mwh));
   out->set_speed_level(level);
   out->set_max_speed_kmh(level < data.level_caps.size() ? static_cast<double>(data.level_caps[level]) : 0.0);
+  if (costs_only) return absl::OkStatus();
+  absl::StatusOr<RouteTrace> trace = TraceRoute(data.network, source, steps);
+  if (!trace.ok()) return absl::InternalError(absl::StrCat("route unpacking failed: ", trace.status().message()));
+  out->set_length_m(trace->length_m);
   if (geometry.polyline()) out->set_polyline(EncodePolyline(trace->points, kPolylinePrecision));
   if (geometry.geojson()) {
     const std::vector<std::pair<std::string, double>> props = {{"length_m", trace->length_m},
@@ -275,7 +277,8 @@ absl::Status FillLegs(const RoutingData& data, const Plan& plan, const routerpb:
                       double* length_m, double* energy_kwh, routerpb::PlanChargingRouteResponse* resp) {
   for (const PlanLeg& leg : plan.legs) {
     routerpb::Leg* out = resp->add_legs();
-    if (absl::Status s = FillRoute(data, leg.from_node, leg.cost, leg.level, leg.steps, geometry, out->mutable_route());
+    if (absl::Status s = FillRoute(data, leg.from_node, leg.cost, leg.level, leg.steps, geometry, /*costs_only=*/false,
+                                   out->mutable_route());
         !s.ok()) {
       return s;
     }
@@ -368,6 +371,8 @@ RouterService::RouterService(const DataSet& dataset, const RoutingData& data, Op
   for (float cap : data_.level_caps) info_.add_speed_level_caps_kmh(static_cast<double>(cap));
   info_.set_has_station_trees(!data_.trees.empty());
   info_.set_has_station_table(data_.table.has_value());
+  info_.set_has_station_pairs(data_.pairs.has_value());
+  info_.set_station_sets_budget_kwh(Kwh(StationSetsBudget(data_)));
   for (const std::string& name : VehiclePresetNames()) info_.add_vehicle_presets(name);
   info_.set_total_length_km(figures.km_total);
   for (uint32_t s = 0; s < net.station_count(); ++s) {
@@ -430,6 +435,16 @@ grpc::ServerUnaryReactor* RouterService::GetDatasetInfo(grpc::CallbackServerCont
   return reactor;
 }
 
+namespace {
+
+// What answered a Pareto query, for SearchStats.search.
+const char* SearchName(const RoutingData& data, const ParetoRouter& router, bool precomputed, double epsilon) {
+  if (precomputed) return data.pairs.has_value() ? "station_pairs" : "station_trees";
+  return epsilon == 0 && router.UsesBoaStar() ? "boa_star" : "pareto_ch";
+}
+
+}  // namespace
+
 grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServerContext* ctx,
                                                              const routerpb::ComputeParetoRoutesRequest* req,
                                                              routerpb::ComputeParetoRoutesResponse* resp) {
@@ -456,9 +471,18 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
   if (!(epsilon >= 0) || !std::isfinite(epsilon)) {
     return fail(absl::InvalidArgumentError(absl::StrCat("epsilon must be >= 0 and finite, got ", epsilon)));
   }
+  const routerpb::GeometryOptions& geometry = req->geometry();
+  const bool costs_only = req->costs_only();
+  if (costs_only && (geometry.polyline() || geometry.geojson() || geometry.nodes())) {
+    return fail(absl::InvalidArgumentError("costs_only leaves paths out: it cannot be asked with geometry"));
+  }
+  // Station -> station within the precomputed budget is looked up, not searched.
+  const uint64_t precomputed_mwh = StationSetsBudget(data_);
+  const bool precomputed = from->station.has_value() && to->station.has_value() && epsilon == 0 &&
+                           precomputed_mwh > 0 && budget_mwh <= precomputed_mwh;
   FillSnapped(*from, resp->mutable_origin());
   FillSnapped(*to, resp->mutable_destination());
-  Submit([this, call, req, resp, source = from->node, target = to->node, budget_mwh, epsilon](Worker& w) {
+  Submit([this, call, resp, from = *from, to = *to, budget_mwh, epsilon, geometry, costs_only, precomputed](Worker& w) {
     CallInterrupt& interrupt = call->interrupt();
     if (absl::Status s = interrupt.Check(); !s.ok()) {
       interrupted_.fetch_add(1, std::memory_order_relaxed);
@@ -467,7 +491,10 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
     }
     const auto start = std::chrono::steady_clock::now();
     w.router.set_interrupt(&interrupt);
-    std::vector<ParetoRoute> routes = w.router.Routes(source, target, budget_mwh, epsilon, /*with_paths=*/true);
+    const bool with_paths = !costs_only;
+    std::vector<ParetoRoute> routes = precomputed
+                                          ? w.router.StationRoutes(*from.station, *to.station, with_paths, budget_mwh)
+                                          : w.router.Routes(from.node, to.node, budget_mwh, epsilon, with_paths);
     const absl::Status stopped = w.router.interrupted();
     w.router.set_interrupt(nullptr);
     if (!stopped.ok()) {
@@ -476,7 +503,8 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
       return;
     }
     for (const ParetoRoute& r : routes) {
-      if (absl::Status s = FillRoute(data_, source, r.cost, r.level, r.steps, req->geometry(), resp->add_routes());
+      if (absl::Status s =
+              FillRoute(data_, from.node, r.cost, r.level, r.steps, geometry, costs_only, resp->add_routes());
           !s.ok()) {
         call->Finish(ToGrpc(s));
         return;
@@ -485,6 +513,7 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
     routerpb::SearchStats* stats = resp->mutable_stats();
     stats->set_search_ms(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     stats->set_pareto_queries(1);
+    stats->set_search(SearchName(data_, w.router, precomputed, epsilon));
     call->Finish(grpc::Status::OK);
   });
   return call;

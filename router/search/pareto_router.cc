@@ -113,22 +113,28 @@ std::vector<ParetoRoute> ParetoRouter::ChRoutes(uint32_t source, uint32_t target
   return MergeLevels(std::move(routes));
 }
 
-uint64_t ParetoRouter::station_sets_budget() const {
-  if (data_.pairs.has_value()) return data_.pairs->budget();
-  return data_.trees.empty() ? 0 : data_.trees[0].budget();
+uint64_t StationSetsBudget(const RoutingData& data) {
+  if (data.pairs.has_value()) return data.pairs->budget();
+  return data.trees.empty() ? 0 : data.trees[0].budget();
 }
 
-std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
-  return data_.pairs.has_value() ? PairRoutes(from_station, to_station, with_paths)
-                                 : TreeRoutes(from_station, to_station, with_paths);
+std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
+                                                     uint64_t energy_budget_mwh) {
+  return data_.pairs.has_value() ? PairRoutes(from_station, to_station, with_paths, energy_budget_mwh)
+                                 : TreeRoutes(from_station, to_station, with_paths, energy_budget_mwh);
 }
 
-std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
+std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
+                                                  uint64_t energy_budget_mwh) {
   interrupted_ = absl::OkStatus();
   // A station to itself: the empty route at level 0, as the trees answer.
   if (from_station == to_station) return {ParetoRoute{{0, 0}, 0, {}}};
   std::vector<ParetoRoute> routes;
-  for (const PairPoint& p : data_.pairs->Lookup(from_station, to_station)) routes.push_back({p.cost, p.level, {}});
+  // The merged set cut at a budget is the Pareto set within it: whatever dominates a route uses
+  // no more energy than it does.
+  for (const PairPoint& p : data_.pairs->Lookup(from_station, to_station)) {
+    if (p.cost.energy_mwh <= energy_budget_mwh) routes.push_back({p.cost, p.level, {}});
+  }
   if (!with_paths) return routes;
   const uint32_t source = data_.network.station_node[from_station], target = data_.network.station_node[to_station];
   for (uint32_t level = 0; level < levels_.size(); ++level) {
@@ -163,13 +169,15 @@ std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_
   return routes;
 }
 
-std::vector<ParetoRoute> ParetoRouter::TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths) {
+std::vector<ParetoRoute> ParetoRouter::TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
+                                                  uint64_t energy_budget_mwh) {
   std::vector<ParetoRoute> routes;
   std::vector<std::pair<uint32_t, uint32_t>> origins;
   for (uint32_t level = 0; level < data_.trees.size(); ++level) {
     const StationTreesView& trees = data_.trees[level];
     const SearchTreeView forward = trees.Forward(from_station), backward = trees.Backward(to_station);
-    const std::vector<Cost> costs = CombineTrees(forward, backward, trees.budget(), with_paths ? &origins : nullptr);
+    const std::vector<Cost> costs =
+        CombineTrees(forward, backward, std::min(energy_budget_mwh, trees.budget()), with_paths ? &origins : nullptr);
     for (size_t i = 0; i < costs.size(); ++i) {
       ParetoRoute r{costs[i], level, {}};
       if (with_paths) {

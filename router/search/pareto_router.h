@@ -24,6 +24,10 @@ struct ParetoRoute {
   std::vector<PathStep> steps;
 };
 
+// The budget a data set's station -> station sets hold every route within: the station pairs'
+// when it has them, else the station trees'; 0 with neither.
+uint64_t StationSetsBudget(const RoutingData& data);
+
 // Pareto queries over all speed levels of a data set, merged into one Pareto set sorted by time.
 // One object per thread: it holds one query object per level.
 class ParetoRouter {
@@ -41,11 +45,13 @@ class ParetoRouter {
   void set_node_pair_search(NodePairSearch s) { node_pair_search_ = s; }
   bool UsesBoaStar() const;
   // Between two stations, from the precomputed station pairs when the data set has them, else
-  // from the stations' trees: every route within station_sets_budget(). With paths from pairs,
-  // each level's paths come from one BOA* search cut at that level's most energy.
-  std::vector<ParetoRoute> StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths = false);
+  // from the stations' trees: every route within the lesser of energy_budget_mwh and
+  // station_sets_budget() (the exact Pareto set within that budget). With paths from pairs, each
+  // level's paths come from one BOA* search cut at that level's most energy.
+  std::vector<ParetoRoute> StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths = false,
+                                         uint64_t energy_budget_mwh = kInfDistance);
   // The budget StationRoutes answers within (0: neither pairs nor trees prepared).
-  uint64_t station_sets_budget() const;
+  uint64_t station_sets_budget() const { return StationSetsBudget(data_); }
 
   // For many queries with one end fixed (a planner's origin or destination): that end's search
   // trees, one per speed level, and the routes between them and a station's precomputed trees.
@@ -71,12 +77,14 @@ class ParetoRouter {
 
  private:
   void MapToBase(uint32_t level, std::vector<PathStep>* steps) const;
-  std::vector<ParetoRoute> PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths);
+  std::vector<ParetoRoute> PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
+                                      uint64_t energy_budget_mwh);
   std::vector<ParetoRoute> ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, double epsilon,
                                     bool with_paths);
   std::vector<ParetoRoute> BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, bool with_paths);
   BoaStarSearch& Boa(uint32_t level);
-  std::vector<ParetoRoute> TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths);
+  std::vector<ParetoRoute> TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
+                                      uint64_t energy_budget_mwh);
   std::vector<SearchTree> EndTrees(uint32_t node, uint64_t energy_budget_mwh, bool forward);
 
   const RoutingData& data_;

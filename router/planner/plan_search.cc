@@ -507,6 +507,10 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
   } else if (from < station_count_ && to == destination() && station_trees && !with_paths) {
     if (!MakeTrees(destination_trees_, destination_trees_budget_, false, request_.destination, budget_mwh)) return {};
     routes = router.RoutesToTrees(from, destination_trees_, budget_mwh);
+  } else if (from == origin() && to != destination() && !with_paths) {
+    // Every leg out of the origin shares its source: one pair of bound sweeps from it serves them.
+    routes = router.RoutesFromSource(origin_node_, NodeOf(to), budget_mwh);
+    if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   } else {
     routes = router.Routes(NodeOf(from), NodeOf(to), budget_mwh, 0, with_paths);
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();

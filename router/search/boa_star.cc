@@ -59,16 +59,24 @@ void BoaStarSearch::LowerBounds(uint32_t target, bool energy, uint64_t limit, st
 std::vector<ParetoPath> BoaStarSearch::Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh) {
   LowerBounds(target, true, energy_budget_mwh, &h_energy_);
   LowerBounds(target, false, kInfDistance, &h_time_);
-  return Search(source, target, energy_budget_mwh, h_time_, h_energy_);
+  return Search<false>(source, target, energy_budget_mwh, h_time_, h_energy_);
 }
 
 std::vector<ParetoPath> BoaStarSearch::RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                      std::span<const uint64_t> time_bound,
                                                      std::span<const uint64_t> energy_bound) {
-  return Search(source, target, energy_budget_mwh, time_bound, energy_bound);
+  return Search<false>(source, target, energy_budget_mwh, time_bound, energy_bound);
 }
 
-std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+std::vector<ParetoPath> BoaStarSearch::RunBackwardWithBounds(uint32_t source, uint32_t target,
+                                                             uint64_t energy_budget_mwh,
+                                                             std::span<const uint64_t> time_from_source,
+                                                             std::span<const uint64_t> energy_from_source) {
+  return Search<true>(target, source, energy_budget_mwh, time_from_source, energy_from_source);
+}
+
+template <bool kBackward>
+std::vector<ParetoPath> BoaStarSearch::Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                               std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy) {
   for (uint32_t v : touched_) settled_energy_[v] = kInfDistance;  // not O(n) per query
   touched_.clear();
@@ -77,12 +85,12 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, 
   settled_ = 0;
   interrupted_ = absl::OkStatus();
   std::vector<uint32_t> found;
-  if (h_time[source] == kInfDistance || h_energy[source] > energy_budget_mwh) return {};
+  if (h_time[start] == kInfDistance || h_energy[start] > energy_budget_mwh) return {};
 
   // With consistent bounds, f = g + h never decreases along a path, so labels leave the heap in
   // lexicographic f order and every label settled at a node before has no more time there.
-  labels_.push_back({{0, 0}, source, kNone, {}});
-  open_.push_back({h_time[source], h_energy[source], 0});
+  labels_.push_back({{0, 0}, start, kNone, {}});
+  open_.push_back({h_time[start], h_energy[start], 0});
   const RoadNetworkView& n = network_;
   uint32_t until_poll = kInterruptPollSteps;
   while (!open_.empty()) {
@@ -97,21 +105,24 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, 
     const Label label = labels_[top.label];
     const uint32_t v = label.node;
     const uint64_t e = label.cost.energy_mwh;
-    if (e >= settled_energy_[v] || top.f_energy >= settled_energy_[target]) continue;
+    if (e >= settled_energy_[v] || top.f_energy >= settled_energy_[goal]) continue;
     if (settled_energy_[v] == kInfDistance) touched_.push_back(v);
     settled_energy_[v] = e;
     ++settled_;
-    if (v == target) {
+    if (v == goal) {
       found.push_back(top.label);
       continue;
     }
-    for (uint32_t a = n.first_out[v]; a < n.first_out[v + 1]; ++a) {
-      const uint32_t w = n.head[a];
+    const uint32_t first = kBackward ? first_in_[v] : n.first_out[v];
+    const uint32_t last = kBackward ? first_in_[v + 1] : n.first_out[v + 1];
+    for (uint32_t i = first; i < last; ++i) {
+      const uint32_t a = kBackward ? in_arc_[i] : i;
+      const uint32_t w = kBackward ? in_tail_[i] : n.head[a];
       if (h_time[w] == kInfDistance || h_energy[w] == kInfDistance) continue;
       for (uint32_t k = n.first_alternative[a]; k < n.first_alternative[a + 1]; ++k) {
         const Cost c{label.cost.time_ms + n.alternative_time_ms[k], e + n.alternative_energy_mwh[k]};
         const uint64_t f_energy = c.energy_mwh + h_energy[w];
-        if (c.energy_mwh >= settled_energy_[w] || f_energy >= settled_energy_[target] || f_energy > energy_budget_mwh) {
+        if (c.energy_mwh >= settled_energy_[w] || f_energy >= settled_energy_[goal] || f_energy > energy_budget_mwh) {
           continue;
         }
         labels_.push_back({c, w, top.label, {a, k}});
@@ -125,7 +136,9 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t source, uint32_t target, 
     ParetoPath p;
     p.cost = labels_[index].cost;
     for (uint32_t i = index; labels_[i].parent != kNone; i = labels_[i].parent) p.steps.push_back(labels_[i].step);
-    std::reverse(p.steps.begin(), p.steps.end());
+    // Forward, the chain runs from the target back to the source; backward it already runs from
+    // the source (the goal) to the target, each label's step being the arc out of its node.
+    if (!kBackward) std::reverse(p.steps.begin(), p.steps.end());
     paths.push_back(std::move(p));
   }
   return paths;

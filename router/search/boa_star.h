@@ -38,6 +38,13 @@ class BoaStarSearch {
   std::vector<ParetoPath> RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                         std::span<const uint64_t> time_bound, std::span<const uint64_t> energy_bound);
 
+  // The same set by BOA* on the reversed arcs, from the target towards the source, with lower
+  // bounds on the time and energy from `source` to every node (e.g. the CHs' OneToAll): for many
+  // queries sharing one source, whose bounds then serve them all. Same bound requirements.
+  std::vector<ParetoPath> RunBackwardWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                                std::span<const uint64_t> time_from_source,
+                                                std::span<const uint64_t> energy_from_source);
+
   // Polled every kInterruptPollSteps pops; once it reports a stop, Run returns nothing and
   // interrupted() says why until the next run. nullptr (the default): never stops.
   void set_interrupt(const Interrupt* interrupt) { interrupt_ = interrupt; }
@@ -61,7 +68,10 @@ class BoaStarSearch {
   };
   static constexpr uint32_t kNone = ~uint32_t{0};
 
-  std::vector<ParetoPath> Search(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+  // From `start` to `goal` on the arcs (on the reversed arcs when kBackward), with bounds to the
+  // goal.
+  template <bool kBackward>
+  std::vector<ParetoPath> Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                  std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy);
   // Backward Dijkstra from `target` on the least time (or energy) over each arc's alternatives,
   // settling only nodes within `limit` and, for time, only nodes whose energy bound fits the

@@ -91,6 +91,29 @@ std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t targe
   return MergeLevels(std::move(routes));
 }
 
+std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh) {
+  if (!UsesBoaStar()) return ChRoutes(source, target, energy_budget_mwh, 0, false);
+  interrupted_ = absl::OkStatus();
+  if (bounds_source_ != source) {
+    source_time_ = time_query_.OneToAll(source);
+    source_energy_ = energy_query_.OneToAll(source);
+    bounds_source_ = source;
+  }
+  std::vector<ParetoRoute> routes;
+  for (uint32_t level = 0; level < levels_.size(); ++level) {
+    BoaStarSearch& boa = Boa(level);
+    for (const ParetoPath& p :
+         boa.RunBackwardWithBounds(source, target, energy_budget_mwh, source_time_, source_energy_)) {
+      routes.push_back({p.cost, level, {}});
+    }
+    if (!boa.interrupted().ok()) {
+      interrupted_ = boa.interrupted();
+      return {};
+    }
+  }
+  return MergeLevels(std::move(routes));
+}
+
 std::vector<ParetoRoute> ParetoRouter::ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                 double epsilon, bool with_paths) {
   std::vector<ParetoRoute> routes;

@@ -39,6 +39,11 @@ class ParetoRouter {
   std::vector<ParetoRoute> Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance,
                                   double epsilon = 0, bool with_paths = false);
 
+  // The same set as Routes() (exact, costs only) for many queries out of one source, such as a
+  // planner's legs from its origin: BOA* runs backward from the target with bounds from the
+  // source, whose two one-to-all sweeps are made once per source and kept.
+  std::vector<ParetoRoute> RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh);
+
   // kAuto: BOA* when a level's Pareto CH kept a core (its searches then spend their time in the
   // core's dense label sets), else the Pareto CH (fully contracted, microseconds).
   enum class NodePairSearch { kAuto, kParetoCh, kBoaStar };
@@ -96,6 +101,9 @@ class ParetoRouter {
   ContractionHierarchyQuery time_query_, energy_query_;
   uint32_t bounds_target_ = ~uint32_t{0};
   std::vector<uint64_t> time_bound_, energy_bound_;
+  // RoutesFromSource's bounds: time and energy from `bounds_source_` to every node.
+  uint32_t bounds_source_ = ~uint32_t{0};
+  std::vector<uint64_t> source_time_, source_energy_;
   const Interrupt* interrupt_ = nullptr;
   absl::Status interrupted_;
 };

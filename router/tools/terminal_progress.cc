@@ -4,10 +4,18 @@
 
 #include <unistd.h>
 
+#include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
 #include "spdlog/spdlog.h"
 
 namespace evr {
+
+std::string TimeLeft(double seconds, double fraction) {
+  if (fraction < 0.01 || fraction >= 1 || seconds < 2) return "";
+  const int left = static_cast<int>(seconds * (1 - fraction) / fraction + 0.5);
+  if (left >= 3600) return absl::StrFormat(", %dh%02dm left", left / 3600, left / 60 % 60);
+  return absl::StrFormat(", %dm%02ds left", left / 60, left % 60);
+}
 
 TerminalProgress::TerminalProgress() : tty_(::isatty(STDERR_FILENO) == 1) {}
 
@@ -23,11 +31,12 @@ void TerminalProgress::operator()(absl::string_view phase, double fraction) {
   if (percent == last_percent_) return;
   last_percent_ = percent;
   const double seconds = std::chrono::duration<double>(now - phase_start_).count();
+  const std::string left = TimeLeft(seconds, fraction);
   if (tty_) {
     constexpr int kWidth = 30;
     const int filled = percent * kWidth / 100;
-    std::fprintf(stderr, "\r%-36.36s [%.*s%*s] %3d%% %6.1fs", phase_.c_str(), filled, "##############################",
-                 kWidth - filled, "", percent, seconds);
+    std::fprintf(stderr, "\r%-36.36s [%.*s%*s] %3d%% %6.1fs%-16s", phase_.c_str(), filled,
+                 "##############################", kWidth - filled, "", percent, seconds, left.c_str());
     if (percent >= 100) std::fputc('\n', stderr);
     std::fflush(stderr);
   } else if (percent >= 100) {
@@ -35,7 +44,7 @@ void TerminalProgress::operator()(absl::string_view phase, double fraction) {
   } else if (percent / 10 > last_logged_tenth_) {
     // Without a terminal, a line per tenth still shows that a long phase moves.
     last_logged_tenth_ = percent / 10;
-    if (last_logged_tenth_ > 0) spdlog::info("{}: {}% after {:.1f} s", phase_, percent, seconds);
+    if (last_logged_tenth_ > 0) spdlog::info("{}: {}% after {:.1f} s{}", phase_, percent, seconds, left);
   }
 }
 

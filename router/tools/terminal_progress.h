@@ -9,6 +9,10 @@
 
 namespace evr {
 
+// ", 12m34s left" for a phase `fraction` done after `seconds`, at its pace so far; empty below 1 %
+// or 2 s, where the pace says little.
+std::string TimeLeft(double seconds, double fraction);
+
 // Turns the cores' progress callbacks into a one-line bar on a terminal (stderr), or into one
 // log line per finished phase with its duration when stderr is not a terminal.
 class TerminalProgress {

@@ -92,7 +92,7 @@ int RunGroup(const std::string& name, bool stations, const Options& o, const Rou
   Figure(name + " pairs", static_cast<double>(pairs.size()), "pairs");
   std::vector<LevelNetwork> levels;
   for (float cap : data.level_caps) levels.emplace_back(data.network, cap);
-  std::vector<double> rpc_ms, server_ms, reference_ms, routes;
+  std::vector<double> rpc_ms, server_ms, reference_ms, reference_cpu_ms, routes;
   int failures = 0, unlike = 0;
   std::string searches;
   if (!pairs.empty()) {  // the channel's connection and the server's first touch of the data set
@@ -118,8 +118,10 @@ int RunGroup(const std::string& name, bool stations, const Options& o, const Rou
     const uint32_t a = stations ? data.network.station_node[pairs[i].first] : pairs[i].first;
     const uint32_t b = stations ? data.network.station_node[pairs[i].second] : pairs[i].second;
     Stopwatch ref;
+    ThreadCpuStopwatch ref_cpu;
     Set want;
     for (const ParetoRoute& r : ReferenceParetoRoutes(levels, a, b, budget_mwh)) want.emplace_back(r.cost, r.level);
+    reference_cpu_ms.push_back(ref_cpu.Seconds() * 1000);
     reference_ms.push_back(ref.Seconds() * 1000);
     unlike += want == FromResponse(resp) ? 0 : 1;
     std::fprintf(stderr, "%s %zu/%zu: %.0f km, %d routes, rpc %.3f ms, reference %.0f ms\n", name.c_str(), i + 1,
@@ -135,6 +137,7 @@ int RunGroup(const std::string& name, bool stations, const Options& o, const Rou
   if (o.reference && !reference_ms.empty()) {
     Figure(name + " reference median", Percentile(reference_ms, 50), "ms");
     Figure(name + " reference p99", Percentile(reference_ms, 99), "ms");
+    Figure(name + " reference cpu median", Percentile(reference_cpu_ms, 50), "ms");
     Figure(name + " speedup (medians, rpc vs reference)", Percentile(reference_ms, 50) / Percentile(rpc_ms, 50), "x");
     Figure(name + " sets unlike the reference", unlike, "pairs");
   }

@@ -104,14 +104,16 @@ int BenchPlanner(const std::vector<std::string>& args) {
   for (const auto& [oracle_name, oracle] :
        {std::pair<const char*, const WaitingOracle*>{"zero", &zero}, {"synthetic", &synthetic}}) {
     for (Strategy strategy : strategies) {
-      std::vector<double> ms;
+      std::vector<double> ms, cpu_ms;
       double evaluations = 0, expanded = 0, considered = 0, total_h = 0;
       int reachable = 0;
       for (size_t i = 0; i < requests.size(); ++i) {
         PlanRequest r = requests[i];
         r.strategy = strategy;
         Stopwatch w;
+        ThreadCpuStopwatch cpu;
         absl::StatusOr<Plan> plan = planner.PlanTrip(r, *oracle);
+        cpu_ms.push_back(cpu.Seconds() * 1000);
         ms.push_back(w.Seconds() * 1000);
         if (dump) {
           std::fprintf(dump.get(), "%s %s %zu", StrategyName(strategy), oracle_name, i);
@@ -135,9 +137,13 @@ int BenchPlanner(const std::vector<std::string>& args) {
       if (strategy == Strategy::kAdaptive && std::string(oracle_name) == "zero") {
         Figure("plan median", Percentile(ms, 50), "ms");
         Figure("plan p99", Percentile(ms, 99), "ms");
+        Figure("plan cpu median", Percentile(cpu_ms, 50), "ms");
+        Figure("plan cpu p99", Percentile(cpu_ms, 99), "ms");
       }
       Figure("plan median " + name, Percentile(ms, 50), "ms");
       Figure("plan p99 " + name, Percentile(ms, 99), "ms");
+      Figure("plan cpu median " + name, Percentile(cpu_ms, 50), "ms");
+      Figure("plan cpu p99 " + name, Percentile(cpu_ms, 99), "ms");
       Figure("plan reachable " + name, reachable, "");
       Figure("plan exact evaluations mean " + name, evaluations / std::max(1, reachable), "");
       Figure("plan expanded mean " + name, expanded / std::max(1, reachable), "");

@@ -1,6 +1,10 @@
 #include "router/search/boa_star.h"
 
+#include <functional>
+#include <queue>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -12,8 +16,32 @@
 namespace evr {
 namespace {
 
+// Least time (or energy) from `source` to every node over each arc's cheapest alternative: the
+// bounds a backward search takes, by a plain Dijkstra.
+std::vector<uint64_t> FromSource(const RoadNetworkView& n, uint32_t source, bool energy) {
+  std::vector<uint64_t> d(n.node_count(), kInfDistance);
+  using Item = std::pair<uint64_t, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  d[source] = 0;
+  queue.emplace(0, source);
+  while (!queue.empty()) {
+    const auto [du, u] = queue.top();
+    queue.pop();
+    if (du > d[u]) continue;
+    for (uint32_t a = n.first_out[u]; a < n.first_out[u + 1]; ++a) {
+      uint64_t w = kInfDistance;
+      for (uint32_t k = n.first_alternative[a]; k < n.first_alternative[a + 1]; ++k) {
+        w = std::min<uint64_t>(w, energy ? n.alternative_energy_mwh[k] : n.alternative_time_ms[k]);
+      }
+      if (du + w < d[n.head[a]]) queue.emplace(d[n.head[a]] = du + w, n.head[a]);
+    }
+  }
+  return d;
+}
+
 // BOA* against the plain multi-label search on `pairs` random pairs: the same costs, and every
-// path re-sums to its cost from source to target.
+// path re-sums to its cost from source to target; backward (bounds from the source, exact or
+// all zero) the same.
 void CheckAgainstReference(const RoadNetworkView& n, int pairs, uint32_t seed, uint64_t budget = kInfDistance,
                            bool conflicting = false) {
   BoaStarSearch search(n);
@@ -27,6 +55,15 @@ void CheckAgainstReference(const RoadNetworkView& n, int pairs, uint32_t seed, u
     const std::vector<ParetoPath> got = search.Run(s, t, budget);
     REQUIRE(testing::PathCosts(got) == testing::PathCosts(ReferenceParetoSearch(n, s, t, budget)));
     for (const ParetoPath& p : got) REQUIRE(testing::ResumPath(n, tails, p.steps, s, t) == p.cost);
+    const std::vector<uint64_t> zero(n.node_count(), 0);
+    const std::vector<uint64_t> time = FromSource(n, s, false), energy = FromSource(n, s, true);
+    for (const bool exact : {true, false}) {
+      INFO("backward, " << (exact ? "exact" : "zero") << " bounds");
+      const std::vector<ParetoPath> back = exact ? search.RunBackwardWithBounds(s, t, budget, time, energy)
+                                                 : search.RunBackwardWithBounds(s, t, budget, zero, zero);
+      REQUIRE(testing::PathCosts(back) == testing::PathCosts(got));
+      for (const ParetoPath& p : back) REQUIRE(testing::ResumPath(n, tails, p.steps, s, t) == p.cost);
+    }
     points += got.size();
   }
   if (conflicting) CHECK(points > static_cast<size_t>(pairs));  // more than one point per pair

@@ -30,16 +30,20 @@ void CheckNodePairs(const RoadNetwork& network, const std::vector<float>& caps, 
   std::mt19937 rng(8);
   std::uniform_int_distribution<uint32_t> node(0, n.node_count() - 1);
   size_t points = 0;
-  uint32_t t = 0;
+  uint32_t s = 0, t = 0;
   for (int i = 0; i < pairs; ++i) {
-    // Every third pair keeps the target of the one before: the cached bounds must fit it.
-    const uint32_t s = node(rng);
+    // Every third pair keeps the target of the one before, every fourth the source: the cached
+    // bounds must fit them.
+    if (i % 4 != 3) s = node(rng);
     if (i % 3 != 2) t = node(rng);
     INFO(name << ": " << s << " -> " << t << ", budget " << budget);
     const std::vector<ParetoRoute> got = boa.Routes(s, t, budget, 0, /*with_paths=*/true);
     const auto want = testing::CostsAndLevels(ReferenceParetoRoutes(levels, s, t, budget));
     REQUIRE(testing::CostsAndLevels(got) == want);
     REQUIRE(testing::CostsAndLevels(ch.Routes(s, t, budget)) == want);
+    // Backward from the target, bounds from the source (kept for the next pairs from it).
+    REQUIRE(testing::CostsAndLevels(boa.RoutesFromSource(s, t, budget)) == want);
+    REQUIRE(testing::CostsAndLevels(ch.RoutesFromSource(s, t, budget)) == want);
     for (const ParetoRoute& r : got) REQUIRE(testing::ResumPath(n, tails, r.steps, s, t) == r.cost);
     points += got.size();
   }

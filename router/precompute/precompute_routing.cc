@@ -63,12 +63,15 @@ void PrecomputeRouting(const RoadNetworkView& network, const std::vector<float>&
     pchs[level] = BuildParetoCh(level_network.view(), options.pareto_ch, &st.pareto_ch[level], report);
   });
 
+  bool cores = false;
+  for (const ParetoChData& pch : pchs) cores |= View(pch).core_first_rank() < View(pch).node_count();
+  st.tree_budget_mwh = options.tree_budget_mwh.value_or(cores ? kCoreTreeBudgetMwh : kFullTreeBudgetMwh);
   std::vector<StationTreesData> trees;
   for (size_t level = 0; level < level_caps.size(); ++level) {
     AddParetoChSections(pchs[level], absl::StrCat("pch.", level), writer);
     if (!options.trees) continue;
     const auto start = std::chrono::steady_clock::now();
-    trees.push_back(BuildStationTrees(View(pchs[level]), network.station_node, options.tree_budget_mwh, options.threads,
+    trees.push_back(BuildStationTrees(View(pchs[level]), network.station_node, st.tree_budget_mwh, options.threads,
                                       progress, absl::StrCat("station trees (level ", level, ")")));
     st.trees_seconds += SecondsSince(start);
     st.tree_labels += trees.back().cost.size();

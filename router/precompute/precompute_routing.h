@@ -2,6 +2,7 @@
 #define EVROUTE_ROUTER_PRECOMPUTE_PRECOMPUTE_ROUTING_H_
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "router/base/progress.h"
@@ -13,20 +14,29 @@
 
 namespace evr {
 
+// The station trees' default budgets (RoutingPrecomputeOptions::tree_budget_mwh unset).
+constexpr uint64_t kFullTreeBudgetMwh = 100'000'000;  // 100 kWh: the largest battery considered
+constexpr uint64_t kCoreTreeBudgetMwh = 20'000'000;
+
 struct RoutingPrecomputeOptions {
-  uint64_t tree_budget_mwh = 100'000'000;  // 100 kWh: the largest battery considered
+  // Unset: kFullTreeBudgetMwh when every level's Pareto CH contracted fully, else
+  // kCoreTreeBudgetMwh. With a core the trees grow with its dense label sets (40 kWh trees of the
+  // generated country did not finish in hours); the station pairs then answer station legs and
+  // BOA* the ends' longer legs.
+  std::optional<uint64_t> tree_budget_mwh;
   int threads = 2;
   bool trees = true;
   bool table = true;
   // Exact station-to-station sets by one Pareto sweep per station (station_pairs.h) within this
-  // budget; 0: none.
-  uint64_t pair_budget_mwh = 0;
+  // budget; 0: none. 40 kWh: the fleet's largest battery.
+  uint64_t pair_budget_mwh = 40'000'000;
   ParetoChBuildOptions pareto_ch;
 };
 
 struct RoutingPrecomputeStats {
   ChBuildStats ch_time, ch_energy;
   std::vector<ParetoChBuildStats> pareto_ch;
+  uint64_t tree_budget_mwh = 0;  // what the trees were built with
   double trees_seconds = 0;
   uint64_t tree_labels = 0;
   double table_seconds = 0;

@@ -150,9 +150,10 @@ absl::Status Pipeline::Precompute(const RoadNetwork& network, DataSetWriter* wri
   if (o_.routing.trees) {
     const double per_pair =
         routing.table_pairs ? static_cast<double>(routing.table_bytes) / static_cast<double>(routing.table_pairs) : 0.0;
-    Info(absl::StrFormat("station trees: %d labels in %.2f s; table: %d pairs, %d bytes (%.1f B per pair) in %.2f s",
-                         routing.tree_labels, routing.trees_seconds, routing.table_pairs, routing.table_bytes, per_pair,
-                         routing.table_seconds));
+    Info(absl::StrFormat(
+        "station trees (%.0f kWh): %d labels in %.2f s; table: %d pairs, %d bytes (%.1f B per pair) in %.2f s",
+        static_cast<double>(routing.tree_budget_mwh) / 1e6, routing.tree_labels, routing.trees_seconds,
+        routing.table_pairs, routing.table_bytes, per_pair, routing.table_seconds));
   }
   if (o_.routing.pair_budget_mwh > 0) {
     Info(absl::StrFormat("station pairs (%.0f kWh): %d labels swept, %d pairs, %d points, %d bytes in %.2f s",

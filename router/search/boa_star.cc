@@ -78,39 +78,62 @@ std::vector<ParetoPath> BoaStarSearch::RunBackwardWithBounds(uint32_t source, ui
 template <bool kBackward>
 std::vector<ParetoPath> BoaStarSearch::Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                               std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy) {
+  std::vector<uint32_t> found;
+  const bool packed = PackedOpen::Fits(0, energy_budget_mwh) &&
+                      SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, packed_open_, &found);
+  if (!packed) SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, wide_open_, &found);
+  if (!interrupted_.ok()) return {};
+  std::vector<ParetoPath> paths;
+  for (uint32_t index : found) {
+    ParetoPath p;
+    p.cost = labels_[index].cost;
+    for (uint32_t i = index; labels_[i].parent != kNone; i = labels_[i].parent) p.steps.push_back(labels_[i].step);
+    // Forward, the chain runs from the target back to the source; backward it already runs from
+    // the source (the goal) to the target, each label's step being the arc out of its node.
+    if (!kBackward) std::reverse(p.steps.begin(), p.steps.end());
+    paths.push_back(std::move(p));
+  }
+  return paths;
+}
+
+template <bool kBackward, typename OpenT>
+bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
+                               std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy,
+                               std::vector<OpenT>& open, std::vector<uint32_t>* found) {
   for (uint32_t v : touched_) settled_energy_[v] = kInfDistance;  // not O(n) per query
   touched_.clear();
   labels_.clear();
-  open_.clear();
+  open.clear();
+  found->clear();
   settled_ = 0;
   interrupted_ = absl::OkStatus();
-  std::vector<uint32_t> found;
-  if (h_time[start] == kInfDistance || h_energy[start] > energy_budget_mwh) return {};
+  if (h_time[start] == kInfDistance || h_energy[start] > energy_budget_mwh) return true;
+  if (!OpenT::Fits(h_time[start], h_energy[start])) return false;
 
   // With consistent bounds, f = g + h never decreases along a path, so labels leave the heap in
   // lexicographic f order and every label settled at a node before has no more time there.
   labels_.push_back({{0, 0}, start, kNone, {}});
-  open_.push_back({h_time[start], h_energy[start], 0});
+  open.push_back(OpenT::Make(h_time[start], h_energy[start], 0));
   const RoadNetworkView& n = network_;
   uint32_t until_poll = kInterruptPollSteps;
-  while (!open_.empty()) {
+  while (!open.empty()) {
     if (interrupt_ != nullptr && --until_poll == 0) {
       until_poll = kInterruptPollSteps;
       interrupted_ = interrupt_->Check();
-      if (!interrupted_.ok()) return {};
+      if (!interrupted_.ok()) return true;
     }
-    std::pop_heap(open_.begin(), open_.end());
-    const Open top = open_.back();
-    open_.pop_back();
+    std::pop_heap(open.begin(), open.end());
+    const OpenT top = open.back();
+    open.pop_back();
     const Label label = labels_[top.label];
     const uint32_t v = label.node;
     const uint64_t e = label.cost.energy_mwh;
-    if (e >= settled_energy_[v] || top.f_energy >= settled_energy_[goal]) continue;
+    if (e >= settled_energy_[v] || top.energy() >= settled_energy_[goal]) continue;
     if (settled_energy_[v] == kInfDistance) touched_.push_back(v);
     settled_energy_[v] = e;
     ++settled_;
     if (v == goal) {
-      found.push_back(top.label);
+      found->push_back(top.label);
       continue;
     }
     const uint32_t first = kBackward ? first_in_[v] : n.first_out[v];
@@ -125,23 +148,15 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t start, uint32_t goal, uin
         if (c.energy_mwh >= settled_energy_[w] || f_energy >= settled_energy_[goal] || f_energy > energy_budget_mwh) {
           continue;
         }
+        const uint64_t f_time = c.time_ms + h_time[w];
+        if (!OpenT::Fits(f_time, f_energy)) return false;
         labels_.push_back({c, w, top.label, {a, k}});
-        open_.push_back({c.time_ms + h_time[w], f_energy, static_cast<uint32_t>(labels_.size() - 1)});
-        std::push_heap(open_.begin(), open_.end());
+        open.push_back(OpenT::Make(f_time, f_energy, static_cast<uint32_t>(labels_.size() - 1)));
+        std::push_heap(open.begin(), open.end());
       }
     }
   }
-  std::vector<ParetoPath> paths;
-  for (uint32_t index : found) {
-    ParetoPath p;
-    p.cost = labels_[index].cost;
-    for (uint32_t i = index; labels_[i].parent != kNone; i = labels_[i].parent) p.steps.push_back(labels_[i].step);
-    // Forward, the chain runs from the target back to the source; backward it already runs from
-    // the source (the goal) to the target, each label's step being the arc out of its node.
-    if (!kBackward) std::reverse(p.steps.begin(), p.steps.end());
-    paths.push_back(std::move(p));
-  }
-  return paths;
+  return true;
 }
 
 }  // namespace evr

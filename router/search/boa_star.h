@@ -60,19 +60,37 @@ class BoaStarSearch {
     uint32_t parent;  // label index, kNone at the source
     PathStep step;
   };
-  struct Open {
+  // Open-list entries, popped in lexicographic (f time, f energy) order. std::push_heap makes a
+  // max-heap, so "less" means popped later. Packed: both in one 64-bit key (16-byte entries, one
+  // comparison), when the budget keeps the energy below 2^32 mWh; a time past 2^32 ms (49 days)
+  // makes the search start again wide.
+  struct WideOpen {
     uint64_t f_time, f_energy;
     uint32_t label;
-    // std::priority_queue is a max-heap: "less" means popped later.
-    bool operator<(const Open& o) const { return f_time != o.f_time ? f_time > o.f_time : f_energy > o.f_energy; }
+    static bool Fits(uint64_t, uint64_t) { return true; }
+    static WideOpen Make(uint64_t t, uint64_t e, uint32_t label) { return {t, e, label}; }
+    uint64_t energy() const { return f_energy; }
+    bool operator<(const WideOpen& o) const { return f_time != o.f_time ? f_time > o.f_time : f_energy > o.f_energy; }
+  };
+  struct PackedOpen {
+    uint64_t key;
+    uint32_t label;
+    static bool Fits(uint64_t t, uint64_t e) { return ((t | e) >> 32) == 0; }
+    static PackedOpen Make(uint64_t t, uint64_t e, uint32_t label) { return {t << 32 | e, label}; }
+    uint64_t energy() const { return key & 0xffffffff; }
+    bool operator<(const PackedOpen& o) const { return key > o.key; }
   };
   static constexpr uint32_t kNone = ~uint32_t{0};
 
   // From `start` to `goal` on the arcs (on the reversed arcs when kBackward), with bounds to the
-  // goal.
+  // goal: packed entries when the budget allows, wide ones otherwise or after an overflow.
   template <bool kBackward>
   std::vector<ParetoPath> Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                  std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy);
+  // One search with entries of type OpenT; false when a key did not fit OpenT.
+  template <bool kBackward, typename OpenT>
+  bool SearchWith(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh, std::span<const uint64_t> h_time,
+                  std::span<const uint64_t> h_energy, std::vector<OpenT>& open, std::vector<uint32_t>* found);
   // Backward Dijkstra from `target` on the least time (or energy) over each arc's alternatives,
   // settling only nodes within `limit` and, for time, only nodes whose energy bound fits the
   // budget: a node the bounds leave at infinity cannot be on a path within the budget.
@@ -85,7 +103,8 @@ class BoaStarSearch {
   std::vector<uint64_t> settled_energy_;  // least energy settled per node
   std::vector<uint32_t> touched_;         // nodes whose settled_energy_ is set
   std::vector<Label> labels_;
-  std::vector<Open> open_;
+  std::vector<WideOpen> wide_open_;
+  std::vector<PackedOpen> packed_open_;
   uint64_t settled_ = 0;
   const Interrupt* interrupt_ = nullptr;
   absl::Status interrupted_;

@@ -95,9 +95,10 @@ void AddFlags(Flags& flags, Options& o) {
   flags.Value("--max-snap-km", "KM", "farthest a station may be from a road",
               NonNegative([&p](double x) { p.max_snap_km = x; }));
   flags.Value("--min-kw", "KW", "drop stations below this power", NonNegative([&p](double x) { p.filter.min_kw = x; }));
-  flags.Value("--tree-budget-kwh", "KWH", "energy budget of the station trees",
+  flags.Value("--tree-budget-kwh", "KWH",
+              "energy budget of the station trees (default 100, or 20 where a Pareto CH keeps a core)",
               NonNegative([&p](double x) { p.routing.tree_budget_mwh = static_cast<uint64_t>(x * 1e6); }));
-  flags.Value("--pair-budget-kwh", "KWH", "energy budget of the exact station pairs (0: none)",
+  flags.Value("--pair-budget-kwh", "KWH", "energy budget of the exact station pairs (default 40; 0: none)",
               NonNegative([&p](double x) { p.routing.pair_budget_mwh = static_cast<uint64_t>(x * 1e6); }));
   flags.Value("--threads", "N", "preprocessing threads",
               NonNegative([&p](double x) { p.routing.threads = std::max(1, static_cast<int>(x)); }));

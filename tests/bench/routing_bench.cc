@@ -39,7 +39,9 @@ void PreprocessingFigures(const RoutingData& data, int threads) {
   DataSetWriter scratch;  // sections are built and dropped: only the time and memory count
   RoutingPrecomputeOptions options;
   options.threads = threads;
-  options.tree_budget_mwh = data.trees.empty() ? options.tree_budget_mwh : data.trees[0].budget();
+  // As the data set was made: its trees' budget, and pairs only if it has them.
+  if (!data.trees.empty()) options.tree_budget_mwh = data.trees[0].budget();
+  options.pair_budget_mwh = data.pairs.has_value() ? data.pairs->budget() : 0;
   RoutingPrecomputeStats stats;
   Stopwatch watch;
   PrecomputeRouting(data.network, data.level_caps, options, &scratch, &stats);

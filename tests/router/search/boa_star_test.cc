@@ -83,6 +83,14 @@ TEST_CASE("BOA*: an energy budget cuts the sets exactly like the reference", "[b
   }
 }
 
+// Times past 2^32 ms do not fit the packed open list a budget allows: the search starts again
+// with wide entries and still gives the reference's sets.
+TEST_CASE("BOA*: paths longer than 2^32 ms under a budget", "[boa]") {
+  RoadNetwork n = testing::RandomNetwork(5, 8);
+  for (TimeMs& t : n.alternative_time_ms) t = t / 2 + (TimeMs{1} << 31);
+  CheckAgainstReference(View(n), 30, 51, 5'000'000);
+}
+
 TEST_CASE("BOA*: source = target and unreachable targets", "[boa]") {
   const RoadNetwork n = testing::RandomNetwork(3, 10);
   BoaStarSearch search(View(n));

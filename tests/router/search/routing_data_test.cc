@@ -96,6 +96,7 @@ void CheckRoutingData(const RoadNetwork& network, const std::vector<float>& caps
     AddNetworkSections(network, &writer);
     RoutingPrecomputeOptions options;
     options.tree_budget_mwh = budget;
+    options.pair_budget_mwh = 0;  // the trees answer station pairs here (station_pairs_test has the pairs)
     PrecomputeRouting(View(network), caps, options, &writer, nullptr);
     REQUIRE(writer.Write(path).ok());
   }

@@ -112,7 +112,7 @@ TEST_CASE("ComputeParetoRoutes looks station pairs up within the precomputed bud
 }
 
 TEST_CASE("ComputeParetoRoutes joins station trees within their budget", "[router_server]") {
-  const std::string path = PreparedRouterDataSet("germany", "--tree-budget-kwh 25");
+  const std::string path = PreparedRouterDataSet("germany", "--tree-budget-kwh 25 --pair-budget-kwh 0");
   if (path.empty()) {
     WARN("skipped: the germany inputs are not under EVR_DATA_DIR");
     return;
@@ -134,7 +134,7 @@ TEST_CASE("ComputeParetoRoutes joins station trees within their budget", "[route
 }
 
 TEST_CASE("ComputeParetoRoutes with costs_only refuses geometry and leaves lengths out", "[router_server]") {
-  const std::string path = PreparedRouterDataSet("germany", "--tree-budget-kwh 25");
+  const std::string path = PreparedRouterDataSet("germany", "--tree-budget-kwh 25 --pair-budget-kwh 0");
   if (path.empty()) {
     WARN("skipped: the germany inputs are not under EVR_DATA_DIR");
     return;

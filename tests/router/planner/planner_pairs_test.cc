@@ -72,6 +72,24 @@ TEST_CASE("Planner: station pairs give the plans of station trees on random netw
   CHECK(with_stops > 50);
 }
 
+// As on the generated country: pairs for the station legs, trees far smaller than the batteries,
+// so the ends' legs come from the trees only when their set holds the fastest route, and from
+// searches otherwise. The plans are those of full trees.
+TEST_CASE("Planner: small trees with station pairs give the plans of full trees", "[planner][pairs]") {
+  int with_stops = 0;
+  for (uint32_t seed = 45; seed <= 46; ++seed) {
+    const RoadNetwork network = testing::RandomNetwork(seed, 10, 10);
+    const std::vector<float> caps = SpeedLevelCaps(*BuiltinProfile("autobahn"));
+    auto small =
+        testing::PrepareRouting(network, caps, "planner_small_trees" + std::to_string(seed), 300'000, 100'000'000);
+    auto full = testing::PrepareRouting(network, caps, "planner_full_trees" + std::to_string(seed), 100'000'000);
+    REQUIRE(small != nullptr);
+    REQUIRE(full != nullptr);
+    with_stops += ComparePlans(small->data, full->data, seed, 20, 0.4, 2.0);
+  }
+  CHECK(with_stops > 30);
+}
+
 TEST_CASE("Planner: station pairs give the plans of station trees on the Germany skeleton", "[planner][pairs][real]") {
   EVR_REQUIRE_DATA_FILE(register_csv, "charging/bnetza-ladesaeulenregister-2022-01-01.csv");
   (void)register_csv;

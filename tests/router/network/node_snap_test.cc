@@ -55,5 +55,39 @@ TEST_CASE("Snap: too far and invalid coordinates are clear errors", "[snap]") {
   CHECK(exact->distance_m < 0.05);
 }
 
+// Counts its polls (one per ring of cells) and fires after `fire_after` of them.
+class CountingInterrupt final : public Interrupt {
+ public:
+  explicit CountingInterrupt(int fire_after = 1 << 30) : fire_after_(fire_after) {}
+  absl::Status Check() const override {
+    if (++polls_ > fire_after_) return absl::DeadlineExceededError("deadline");
+    return absl::OkStatus();
+  }
+  int polls() const { return polls_; }
+
+ private:
+  int fire_after_;
+  mutable int polls_ = 0;
+};
+
+// Issue #20 item 2: (0, 0) with 1e308 m walked 4,096 rings of ever more empty cells (~16 s).
+TEST_CASE("Snap: far points and huge limits cost only the network's cells, and an interrupt stops it", "[snap]") {
+  const RoadNetwork n = testing::RandomNetwork(3, 12, 10);
+  const NodeSnapper snapper(View(n), 0.5);
+  // The network spans ~0.25 degrees, ~60 cells of 0.5 km either way.
+  for (const LatLon p : {LatLon{0, 0}, LatLon{89.99, 8.1}, LatLon{-60, -170}, LatLon{49.05, 8.1}}) {
+    CountingInterrupt counter;
+    absl::StatusOr<NodeSnapper::Result> got = snapper.Snap(p, 1e308, &counter);
+    REQUIRE(got.ok());
+    CHECK(got->distance_m == Approx(BruteForce(View(n), p).distance_m));
+    CHECK(counter.polls() <= 200);
+  }
+  // From far outside, the rings that meet the network are many more than two.
+  CountingInterrupt fires(2);
+  absl::StatusOr<NodeSnapper::Result> stopped = snapper.Snap({0, 0}, 1e308, &fires);
+  CHECK(stopped.status().code() == absl::StatusCode::kDeadlineExceeded);
+  CHECK(fires.polls() == 3);
+}
+
 }  // namespace
 }  // namespace evr

@@ -1,16 +1,37 @@
 #include "server/csdb_stations.h"
 
 #include "absl/strings/str_cat.h"
+#include "router/network/road_network.h"
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
 
 namespace evr::server {
+namespace {
+
+absl::Status CheckTotalPoints(const std::string& path, uint64_t total) {
+  if (total <= kMaxTotalStationPoints) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(path, ": ", total, " charge points in all; at most ", kMaxTotalStationPoints, " are supported"));
+}
+
+}  // namespace
 
 absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromDataSet(const std::string& path) {
   absl::StatusOr<DataSet> ds = DataSet::Open(path);
   if (!ds.ok()) return ds.status();
   absl::StatusOr<RoadNetworkView> view = NetworkFromDataSet(*ds);
   if (!view.ok()) return view.status();
+  // NetworkFromDataSet has checked the station limits (CheckNetwork); checked again here because
+  // the points are allocated right below, and a count nobody checked would size that memory.
+  uint64_t total_points = 0;
+  for (uint32_t points : view->station_points) {
+    if (points < 1 || points > kMaxStationPoints) {
+      return absl::DataLossError(
+          absl::StrCat(path, ": a station has ", points, " charge points (1..", kMaxStationPoints, " are supported)"));
+    }
+    total_points += points;
+  }
+  if (absl::Status s = CheckTotalPoints(path, total_points); !s.ok()) return s;
   std::vector<csdb::Station> out(view->station_count());
   for (uint32_t i = 0; i < view->station_count(); ++i) {
     csdb::Station& s = out[i];
@@ -25,9 +46,14 @@ absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromDataSet(const std::st
   return out;
 }
 
-absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromFile(const std::string& path, const StationFilter& filter) {
+absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromFile(const std::string& path, const StationFilter& filter,
+                                                                ImportIssues* issues) {
   absl::StatusOr<StationImport> imported = ImportStationsFile(path, filter);
   if (!imported.ok()) return imported.status();
+  if (issues != nullptr) *issues = imported->issues;
+  uint64_t total_points = 0;
+  for (const StationInput& in : imported->stations) total_points += in.points;
+  if (absl::Status s = CheckTotalPoints(path, total_points); !s.ok()) return s;
   std::vector<csdb::Station> out;
   out.reserve(imported->stations.size());
   for (const StationInput& in : imported->stations) {

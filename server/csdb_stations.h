@@ -15,8 +15,10 @@ namespace evr::server {
 absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromDataSet(const std::string& path);
 
 // From a station source as evr-prepare reads it (BNetzA register or our CSV), in file order,
-// without snapping to a network.
-absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromFile(const std::string& path, const StationFilter& filter);
+// without snapping to a network. The rows it left out (malformed, beyond the station limits) are
+// counted in `issues` with the first few messages, for the caller to log.
+absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromFile(const std::string& path, const StationFilter& filter,
+                                                                ImportIssues* issues = nullptr);
 
 }  // namespace evr::server
 

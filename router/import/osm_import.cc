@@ -19,6 +19,7 @@
 #include "osmium/memory/buffer.hpp"
 #include "osmium/osm.hpp"
 #include "osmium/visitor.hpp"
+#include "router/network/road_network.h"
 
 namespace evr {
 namespace {
@@ -186,22 +187,29 @@ void OsmImporter::AddStation(const osmium::OSMObject& object, double lat, double
   if (s.name.empty()) s.name = s.operator_name.empty() ? s.source_id : s.operator_name;
   if (const char* capacity = tags.get_value_by_key("capacity")) {
     uint32_t points = 0;
-    if (absl::SimpleAtoi(capacity, &points) && points > 0) {
+    if (absl::SimpleAtoi(capacity, &points) && points > 0 && points <= kMaxStationPoints) {
       s.points = points;
     } else {
-      stations_->issues.Add(absl::StrCat(s.source_id, ": capacity '", capacity, "' is not a count"));
+      stations_->issues.Add(absl::StrCat(s.source_id, ": capacity '", absl::string_view(capacity).substr(0, 32),
+                                         "' is not a count in 1..", kMaxStationPoints, "; counted as 1"));
     }
   }
+  // A power beyond the limit is a tagging error: it is left out, as an unreadable one is.
+  const auto power = [&](const char* value) {
+    const double kw = ParseOsmPowerKw(value);
+    if (kw <= kMaxStationKw) return kw;
+    stations_->issues.Add(absl::StrCat(s.source_id, ": power '", absl::string_view(value).substr(0, 32),
+                                       "' is more than ", kMaxStationKw, " kW; ignored"));
+    return 0.0;
+  };
   for (const osmium::Tag& tag : tags) {
     absl::string_view key = tag.key();
     if (absl::StartsWith(key, "socket:") && absl::EndsWith(key, ":output")) {
-      s.max_kw = std::max(s.max_kw, ParseOsmPowerKw(tag.value()));
+      s.max_kw = std::max(s.max_kw, power(tag.value()));
     }
   }
   if (s.max_kw == 0) {
-    if (const char* output = tags.get_value_by_key("charging_station:output")) {
-      s.max_kw = ParseOsmPowerKw(output);
-    }
+    if (const char* output = tags.get_value_by_key("charging_station:output")) s.max_kw = power(output);
   }
   if (s.max_kw < station_filter_.min_kw) {
     ++stations_->rows_filtered;

@@ -17,6 +17,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "router/base/csv.h"
+#include "router/network/road_network.h"
 
 namespace evr {
 namespace {
@@ -25,8 +26,8 @@ constexpr std::string_view kOurHeader = "id,name,lat,lon,points,kw";
 constexpr std::string_view kBnetzaHeaderHint =
     "the BNetzA Ladesäulenregister header (';'-separated, with \"Betreiber\", \"Breitengrad\", "
     "\"Längengrad\", \"Art der Ladeeinrichtung\", \"Anzahl Ladepunkte\", \"P1 [kW]\"..)";
-// More would be a data error, not a charging site; the cap also keeps the sum within uint32.
-constexpr double kMaxPointsPerRow = 10000;
+// More would be a data error, not a charging site (road_network.h has the limits).
+constexpr double kMaxPointsPerRow = kMaxStationPoints;
 
 // Debian's Abseil (20220623) has its own absl::string_view rather than an alias of
 // std::string_view, so absl::StrCat does not take ours; Cat() converts. Builds with either.
@@ -150,7 +151,8 @@ uint32_t ReadPointCount(std::string_view cell, int64_t line, ImportIssues& issue
   if (n.error == nullptr && n.value >= 1 && n.value <= kMaxPointsPerRow && n.value == std::floor(n.value)) {
     return static_cast<uint32_t>(n.value);
   }
-  issues.Add(LineIssue(line, Cat(Describe("\"Anzahl Ladepunkte\"", cell, "is not a count >= 1"), "; counted as 1")));
+  const std::string expected = Cat("is not a count in 1..", kMaxStationPoints);
+  issues.Add(LineIssue(line, Cat(Describe("\"Anzahl Ladepunkte\"", cell, expected.c_str()), "; counted as 1")));
   return 1;
 }
 
@@ -163,10 +165,11 @@ double ReadRowKw(const std::vector<std::string>& fields, const std::vector<std::
   auto read = [&](size_t column) -> std::optional<double> {
     if (TrimCsvField(fields[column]).empty()) return std::nullopt;  // unused charge point
     const CsvNumber n = ParseCsvNumber(fields[column]);
-    if (n.error == nullptr && n.value > 0) return n.value;
+    if (n.error == nullptr && n.value > 0 && n.value <= kMaxStationKw) return n.value;
+    const std::string expected = Cat("is not in (0, ", kMaxStationKw, "] kW");
     issues.Add(LineIssue(
-        line,
-        Cat(Describe(Cat("\"", header[column], "\""), fields[column], n.error ? n.error : "is not > 0"), "; ignored")));
+        line, Cat(Describe(Cat("\"", header[column], "\""), fields[column], n.error ? n.error : expected.c_str()),
+                  "; ignored")));
     return std::nullopt;
   };
   std::optional<double> best;
@@ -200,6 +203,14 @@ bool HasLatLonColumns(std::string_view header_line) {
   const std::vector<std::string> cells = TrimCsvFields(header.fields);
   return FindCsvColumn(cells, "lat") && FindCsvColumn(cells, "lon");
 }
+
+}  // namespace
+
+absl::Status TooManyStations() {
+  return absl::InvalidArgumentError(Cat("more than ", kMaxStations, " stations; that is the most a data set may have"));
+}
+
+namespace {
 
 absl::Status WithPath(const absl::Status& status, const std::string& path) {
   return absl::Status(status.code(), Cat(path, ": ", status.message()));
@@ -277,9 +288,15 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text, const S
       rows_per_station.push_back(0);
     }
     StationInput& s = out.stations[it->second];
+    if (s.points + points > kMaxStationPoints) {
+      reject(Cat("the site of ", s.source_id, " would have more than ", kMaxStationPoints,
+                 " charge points; the row is left out"));
+      continue;
+    }
     s.points += points;
     s.max_kw = std::max(s.max_kw, kw);
     ++rows_per_station[it->second];
+    if (out.stations.size() > kMaxStations) return TooManyStations();
   }
   if (!reader.status().ok()) return reader.status();
   DropBelowMinKw(filter.min_kw, rows_per_station, out);
@@ -334,13 +351,14 @@ absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text, const 
       continue;
     }
     uint32_t points = 0;
-    if (!absl::SimpleAtoi(Piece(TrimCsvField(f[index[kPoints]])), &points) || points < 1) {
-      reject(Describe("points", f[index[kPoints]], "is not an integer >= 1"));
+    if (!absl::SimpleAtoi(Piece(TrimCsvField(f[index[kPoints]])), &points) || points < 1 ||
+        points > kMaxStationPoints) {
+      reject(Describe("points", f[index[kPoints]], Cat("is not an integer in 1..", kMaxStationPoints).c_str()));
       continue;
     }
     const CsvNumber kw = ParseCsvNumber(f[index[kKw]]);
-    if (kw.error != nullptr || kw.value <= 0) {
-      reject(Describe("kw", f[index[kKw]], kw.error ? kw.error : "is not > 0"));
+    if (kw.error != nullptr || kw.value <= 0 || kw.value > kMaxStationKw) {
+      reject(Describe("kw", f[index[kKw]], kw.error ? kw.error : Cat("is not in (0, ", kMaxStationKw, "]").c_str()));
       continue;
     }
     const auto [it, inserted] = line_of_id.try_emplace(std::string(id), record.line);
@@ -354,6 +372,7 @@ absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text, const 
     s.position = position;
     s.points = points;
     s.max_kw = kw.value;
+    if (out.stations.size() > kMaxStations) return TooManyStations();
   }
   if (!reader.status().ok()) return reader.status();
   DropBelowMinKw(filter.min_kw, std::vector<int64_t>(out.stations.size(), 1), out);

@@ -40,6 +40,9 @@ absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text, const 
 // Reads a file and picks the format from its header line (BNetzA or ours).
 absl::StatusOr<StationImport> ImportStationsFile(const std::string& path, const StationFilter& filter);
 
+// The error of an import beyond kMaxStations (road_network.h), which every station source shares.
+absl::Status TooManyStations();
+
 // True when the first line looks like a BNetzA register header.
 bool LooksLikeBnetza(std::string_view first_line);
 

@@ -62,6 +62,29 @@ std::string CheckStrings(absl::string_view name, const StringTableView& t, size_
   return CheckOffsets(name, t.offsets, count, t.chars.size());
 }
 
+// Counts and powers within the limits of road_network.h, before anyone sizes memory by them.
+std::string CheckStationLimits(const RoadNetworkView& n) {
+  const size_t stations = n.station_node.size();
+  if (stations > kMaxStations) return absl::StrCat(stations, " stations; at most ", kMaxStations, " are supported");
+  uint64_t total_points = 0;
+  for (size_t s = 0; s < stations; ++s) {
+    if (n.station_node[s] >= n.node_coord.size()) return absl::StrCat("station ", s, " on missing node");
+    if (n.station_points[s] < 1 || n.station_points[s] > kMaxStationPoints) {
+      return absl::StrCat("station ", s, " has ", n.station_points[s], " charge points (1..", kMaxStationPoints,
+                          " are supported)");
+    }
+    const double kw = static_cast<double>(n.station_max_kw[s]);
+    if (!(kw >= 0 && kw <= kMaxStationKw)) {
+      return absl::StrCat("station ", s, " has ", kw, " kW (0..", kMaxStationKw, " are supported)");
+    }
+    total_points += n.station_points[s];
+  }
+  if (total_points > kMaxTotalStationPoints) {
+    return absl::StrCat(total_points, " charge points in all; at most ", kMaxTotalStationPoints, " are supported");
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string CheckNetwork(const RoadNetworkView& n) {
@@ -103,9 +126,7 @@ std::string CheckNetwork(const RoadNetworkView& n) {
       n.station_max_kw.size() != stations || n.station_snap_m.size() != stations) {
     return "station arrays differ in size";
   }
-  for (size_t s = 0; s < stations; ++s) {
-    if (n.station_node[s] >= nodes) return absl::StrCat("station ", s, " on missing node");
-  }
+  if (std::string e = CheckStationLimits(n); !e.empty()) return e;
   if (std::string e = CheckStrings("station_source_id", n.station_source_id, stations); !e.empty()) {
     return e;
   }

@@ -108,8 +108,18 @@ struct RoadNetworkView {
 
 RoadNetworkView View(const RoadNetwork& network);
 
+// What stations may be (README "Limits"). The importers reject more with a message, and
+// CheckNetwork refuses a data set that holds more, because the CSDB keeps state per charge point:
+// no reader may allocate in proportion to a count nobody checked. The largest site in the German
+// register has 167 points and its fastest charger 350 kW; the megawatt charging standard tops out
+// at 3.75 MW.
+inline constexpr uint32_t kMaxStations = 1'000'000;
+inline constexpr uint32_t kMaxStationPoints = 1'000;
+inline constexpr uint64_t kMaxTotalStationPoints = 5'000'000;
+inline constexpr double kMaxStationKw = 4'000;
+
 // Checks the invariants every consumer relies on (sizes, monotone offsets, ids in range, weights
-// positive); returns the first violation as a message, or empty.
+// positive, the station limits above); returns the first violation as a message, or empty.
 std::string CheckNetwork(const RoadNetworkView& network);
 
 }  // namespace evr

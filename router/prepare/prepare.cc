@@ -11,7 +11,9 @@
 #include "router/import/graphml_import.h"
 #include "router/import/osm_import.h"
 #include "router/import/profile.h"
+#include "router/import/station_import.h"
 #include "router/model/energy_model.h"
+#include "router/network/road_network.h"
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
 
@@ -112,6 +114,14 @@ absl::Status Pipeline::ImportStations() {
     stations_filtered_ += imported->rows_filtered;
     stations_invalid_ += imported->rows_invalid;
     for (StationInput& s : imported->stations) stations_.push_back(std::move(s));
+    // Every source is checked on its own; together they must fit too.
+    if (stations_.size() > kMaxStations) return TooManyStations();
+  }
+  uint64_t points = 0;
+  for (const StationInput& s : stations_) points += s.points;
+  if (points > kMaxTotalStationPoints) {
+    return absl::InvalidArgumentError(absl::StrCat("the stations have ", points, " charge points in all; at most ",
+                                                   kMaxTotalStationPoints, " are supported"));
   }
   return absl::OkStatus();
 }

@@ -11,7 +11,9 @@
 #include <catch2/catch.hpp>
 #include <unistd.h>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "router/network/road_network.h"
 #include "tests/test_data.h"
 
 namespace evr {
@@ -284,6 +286,45 @@ TEST_CASE("Stations: our CSV rejects bad rows with their line and a missing colu
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.status().code() == absl::StatusCode::kInvalidArgument);
   CHECK_THAT(std::string(missing.status().message()), Contains("\"points\""));
+}
+
+// Issue #20 item 3: points=2147483647 passed the CSV reader into a data set, and the CSDB then
+// allocated that many points (~250 MB/s) and never served.
+TEST_CASE("Stations: counts and powers beyond the limits are rejected with a message") {
+  const std::string csv = absl::StrCat("id,name,lat,lon,points,kw\n",
+                                       "a,A,52.5,13.4,2147483647,50\n",  // line 2
+                                       "b,B,52.5,13.4,1001,50\n",        // line 3: one more than kMaxStationPoints
+                                       "c,C,52.5,13.4,1000,4000\n",      // line 4: both at their limit
+                                       "d,D,52.5,13.4,2,4000.5\n",       // line 5
+                                       "e,E,52.5,13.4,2,1e300\n");       // line 6
+  const StationImport r = ImportOk(ImportStationCsv(csv, StationFilter()));
+  CHECK(r.rows_invalid == 4);
+  REQUIRE(r.stations.size() == 1);
+  CHECK(r.stations[0].points == kMaxStationPoints);
+  const std::vector<std::string>& m = r.issues.first_messages();
+  REQUIRE(m.size() == 4);
+  CHECK_THAT(m[0], Contains("line 2:") && Contains("1..1000"));
+  CHECK_THAT(m[1], Contains("line 3:") && Contains("points '1001'"));
+  CHECK_THAT(m[2], Contains("line 5:") && Contains("4000]"));
+  CHECK_THAT(m[3], Contains("line 6:") && Contains("kw '1e300'"));
+
+  // BNetzA: a row's count beyond the limit counts as one point, a power beyond it is ignored,
+  // and rows that would push one site past the limit are left out.
+  const std::string bnetza = absl::StrCat(kHeader2022, Row2022("Op", "X", "49.1", "8.1", kFast, "2147483647", "50"),
+                                          Row2022("Op", "X", "49.2", "8.2", kFast, "2", "9999999"),
+                                          Row2022("Big", "Y", "49.3", "8.3", kFast, "600", "150"),
+                                          Row2022("Big", "Y", "49.3", "8.3", kFast, "600", "150"));
+  const StationImport b = ImportOk(ImportBnetzaCsv(bnetza, Filter(StationFilter::Type::kFast)));
+  REQUIRE(b.stations.size() == 3);
+  CHECK(b.stations[0].points == 1);
+  CHECK(b.stations[1].max_kw == 44);  // the P1 value is ignored; Anschlussleistung stands in
+  CHECK(b.stations[2].points == 600);
+  CHECK(b.rows_invalid == 1);
+  bool site_reported = false;
+  for (const std::string& issue : b.issues.first_messages()) {
+    site_reported = site_reported || absl::StrContains(issue, "more than 1000 charge points");
+  }
+  CHECK(site_reported);
 }
 
 // A file in the temp directory, removed when the test ends. The process id keeps parallel test

@@ -176,6 +176,8 @@ class GrpcCsdb::WatchStream final : public grpc::ClientReadReactor<csdbpb::WaitC
       : owner_(owner), request_(std::move(request)), sink_(std::move(sink)) {}
 
   void Start(csdbpb::Csdb::Stub* stub) {
+    // A CSDB may protect per-vehicle reads with its token (csdb-server --protect-vehicle-reads).
+    if (!owner_->token_.empty()) ctx_.AddMetadata("authorization", "Bearer " + owner_->token_);
     stub->async()->Watch(&ctx_, &request_, this);
     StartRead(&message_);
     StartCall();

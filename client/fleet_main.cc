@@ -22,6 +22,7 @@
 #include "client/fleet_trips.h"
 #include "router/tools/absl_fmt.h"
 #include "router/tools/flags.h"
+#include "router/tools/token_flags.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
@@ -32,7 +33,7 @@ constexpr char kUsage[] = R"(usage:
   evr-fleet --router ADDR --csdb ADDR --out DIR [--vehicles N] [--penetration P] [--strategy S]
             [--statistics FILE] [--seed S] [--dataset FILE] [--scenario NAME] [--concurrency N]
             [--distance-km KM] [--battery-min KWH] [--battery-max KWH] [--watch-threshold-s S]
-            [--window-s S] [--token T] [--no-progress] [--log-level debug|info|warn|error]
+            [--window-s S] [--token-file FILE] [--no-progress] [--log-level debug|info|warn|error]
 
 --penetration: share of vehicles using the CSDB, 0..1 or 0..100 (percent; "50%" works too).
 --strategy: adaptive (default), min-charge, charge-80, full-charge, fastest, economic.
@@ -45,7 +46,9 @@ summary.md; prints the summary on stdout and a progress bar on stderr.
 )";
 
 struct Args {
-  std::string router, csdb, out, dataset, statistics, token, log_level = "info";
+  std::string router, csdb, out, dataset, statistics, log_level = "info";
+  TokenFlags token_flags;
+  std::string token;  // resolved from token_flags after parsing
   std::string strategy = "adaptive";
   std::string scenario;
   uint32_t vehicles = 5000;
@@ -89,7 +92,7 @@ void AddFlags(Flags& flags, Args& a) {
   flags.String("--out", "DIR", &a.out, "output directory (required)");
   flags.String("--dataset", "FILE", &a.dataset, "data set to draw trips from");
   flags.String("--statistics", "FILE", &a.statistics, "statistics.csv of an earlier run");
-  flags.String("--token", "T", &a.token, "CSDB bearer token");
+  AddTokenFlags(flags, &a.token_flags, "for the CSDB's writes");
   flags.String("--log-level", "LEVEL", &a.log_level, "debug, info, warn or error (default info)");
   flags.String("--scenario", "NAME", &a.scenario, "CSDB scenario (default fleet-<seed>)");
   flags.Value("--strategy", "S", "charging strategy (default adaptive)", [&a](const std::string& v) {
@@ -270,6 +273,9 @@ int main(int argc, char** argv) {
   evr::fleet::AddFlags(flags, args);
   if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
   if (absl::Status s = evr::fleet::CheckArgs(args); !s.ok()) return flags.UsageError(s.message());
+  absl::StatusOr<std::string> token = evr::ResolveToken(args.token_flags, "evr-fleet");
+  if (!token.ok()) return flags.UsageError(token.status().message());
+  args.token = *std::move(token);
   spdlog::set_level(spdlog::level::from_str(args.log_level));
   return evr::fleet::Run(args);
 }

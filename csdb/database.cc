@@ -2,18 +2,21 @@
 
 #include <mutex>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 
 namespace evr::csdb {
 
 absl::Status CheckScenarioName(absl::string_view name) {
+  // Only a name of the right length is quoted, and escaped: the message must stay short and
+  // printable whatever a client sent.
   if (name.empty() || name.size() > 63) {
-    return absl::InvalidArgumentError(absl::StrCat("scenario name must have 1 to 63 characters, got '", name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat("scenario name must have 1 to 63 characters, got ", name.size()));
   }
   for (char c : name) {
     if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_')) {
       return absl::InvalidArgumentError(
-          absl::StrCat("scenario name '", name, "' may only contain a-z, 0-9, '-' and '_'"));
+          absl::StrCat("scenario name '", absl::CHexEscape(name), "' may only contain a-z, 0-9, '-' and '_'"));
     }
   }
   return absl::OkStatus();
@@ -175,6 +178,10 @@ absl::StatusOr<Written> Database::CancelStops(absl::string_view scenario, const 
 
 absl::StatusOr<Written> Database::ReportStatus(absl::string_view scenario, uint32_t station,
                                                std::span<const PointUpdate> updates, std::optional<TimeMs> now_opt) {
+  if (updates.size() > options_.max_batch) {
+    return absl::InvalidArgumentError(absl::StrCat(updates.size(), " charge point reports in one call; at most ",
+                                                   options_.max_batch, " are accepted"));
+  }
   if (absl::Status s = CheckStation(station); !s.ok()) return s;
   const size_t points = stations_[station].points.size();
   const TimeMs now = Now(now_opt);

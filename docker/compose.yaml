@@ -10,6 +10,13 @@
 # port. nginx spreads the calls over every router replica, whatever the client's gRPC load
 # balancing. Every setting below can be changed from the environment or from an .env file.
 # Needs docker-compose >= 1.29 or docker compose v2 (condition: service_completed_successfully).
+#
+# The CSDB's bearer token is a secret file (EVR_TOKEN_SECRET, default docker/secrets/evr_token),
+# mounted at /run/secrets/evr_token in the csdb and fleet containers: it never appears in a
+# command line or in `docker inspect`. Create it once, readable by the images' user (uid 10001):
+#   mkdir -p docker/secrets && head -c 24 /dev/urandom | base64 >docker/secrets/evr_token
+#   chmod 644 docker/secrets/evr_token
+# With a token, writes and the per-vehicle reads (ListVehicleStops, Watch) need it.
 x-evr-log: &evr-log
   EVR_LOG_LEVEL: ${EVR_LOG_LEVEL:-info}
 
@@ -40,8 +47,9 @@ services:
         condition: service_completed_successfully
     environment:
       <<: *evr-log
-      EVR_TOKEN: ${EVR_CSDB_TOKEN:-}
       EVR_SYNC: ${EVR_CSDB_SYNC:-}
+    secrets:
+      - evr_token
     volumes:
       - dataset:/data:ro
       - csdb-store:/var/lib/evroute
@@ -97,8 +105,8 @@ services:
       --vehicles ${EVR_VEHICLES:-20} --penetration ${EVR_PENETRATION:-0.5} --seed ${EVR_SEED:-1}
       --battery-min ${EVR_BATTERY_MIN:-4} --battery-max ${EVR_BATTERY_MAX:-6}
       ${EVR_FLEET_ARGS:-} --out /out --no-progress
-    environment:
-      EVR_TOKEN: ${EVR_CSDB_TOKEN:-}
+    secrets:
+      - evr_token
     user: ${EVR_FLEET_USER:-10001:10001}
     volumes:
       - dataset:/data:ro
@@ -110,3 +118,7 @@ services:
 volumes:
   dataset:
   csdb-store:
+
+secrets:
+  evr_token:
+    file: ${EVR_TOKEN_SECRET:-./secrets/evr_token}

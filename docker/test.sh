@@ -109,11 +109,16 @@ done
 # nor a docker/.env file changes them. Published ports are random (host port left empty), so the
 # test never collides with servers already running on this machine.
 export EVR_ROADS=osm/heidelberg-ors.osm.pbf EVR_STATIONS_SOURCE=charging/bnetza-ladesaeulenregister-2022-01-01.csv
-export EVR_PROFILE=paper EVR_MAX_SNAP_KM=2 EVR_CSDB_TOKEN='' EVR_CSDB_SYNC='' EVR_LOG_LEVEL=info EVR_FLEET_USER=10001:10001
+export EVR_PROFILE=paper EVR_MAX_SNAP_KM=2 EVR_CSDB_SYNC='' EVR_LOG_LEVEL=info EVR_FLEET_USER=10001:10001
 export EVR_ROUTER_IMAGE=evroute/router EVR_CSDB_IMAGE=evroute/csdb EVR_LB_IMAGE=evroute/lb
 export EVR_CSDB_PUBLISH=127.0.0.1: EVR_ROUTER_PUBLISH=127.0.0.1: EVR_FLEET_OUT=$out/fleet EVR_VEHICLES=$vehicles
 # The compose file's small batteries (4-6 kWh) make the cars charge on Heidelberg's short trips.
 export EVR_PENETRATION=0.6 EVR_SEED=7 EVR_BATTERY_MIN=4 EVR_BATTERY_MAX=6 EVR_FLEET_ARGS=''
+# A fresh token for this run, as a compose secret (readable by the images' user, uid 10001).
+token=$(head -c 24 /dev/urandom | base64 | tr -d '/+=')
+export EVR_TOKEN_SECRET=$out/evr_token
+printf '%s\n' "$token" >"$EVR_TOKEN_SECRET"
+chmod 644 "$EVR_TOKEN_SECRET"
 mkdir -p "$EVR_FLEET_OUT"
 chmod 0777 "$EVR_FLEET_OUT"
 t=$(date +%s)
@@ -155,6 +160,8 @@ done
 # A client on the compose network: the lb container has the router image's tools (evr-health,
 # evr-query, csdb-call), and exec is much faster than a new container per call.
 client() { docker exec "$lb_id" "$@"; }
+# The same with the CSDB's token, for writes and per-vehicle reads (in the environment, not argv).
+client_token() { docker exec -e EVR_TOKEN="$token" "$lb_id" "$@"; }
 
 client evr-health csdb:50052 --service evr.csdb.v1.Csdb >/dev/null || die "evr-health csdb"
 client evr-health lb:50051 --service evr.router.v1.Router >/dev/null || die "evr-health through lb"
@@ -199,7 +206,7 @@ s = p["stops"][0]
 print(s["station"], s["charge_points"], int(s["arrival_time"]))' "$out/plan1.json") \
   || die "plan 1 has no stop: $(head -c 400 "$out/plan1.json")"
 for ((i = 0; i < points; i++)); do
-  client csdb-call --target csdb:50052 AnnounceStops \
+  client_token csdb-call --target csdb:50052 AnnounceStops \
     "{\"vehicle\":\"docker-test-$i\",\"trip\":\"t1\",\"now\":$now,\"stops\":[{\"index\":0,\"station\":\"$station\",\"arrival_time\":$((arrival - 300)),\"charging_duration\":3600}]}" \
     >"$out/announce.json" || die "csdb-call AnnounceStops"
   grep -q '"stored": *1' "$out/announce.json" || die "AnnounceStops did not store the stop: $(cat "$out/announce.json")"
@@ -267,7 +274,10 @@ code=$(docker inspect -f '{{.State.ExitCode}}' "$csdb_id")
 docker logs "$csdb_id" 2>&1 | grep -q 'stopped cleanly' || die "csdb did not log a clean stop"
 compose start csdb >/dev/null 2>&1
 wait_healthy 60 "$csdb_id"
-client csdb-call --target csdb:50052 ListVehicleStops '{"vehicle":"docker-test-0"}' >"$out/stops.json" \
+if client csdb-call --target csdb:50052 ListVehicleStops '{"vehicle":"docker-test-0"}' >/dev/null 2>&1; then
+  die "ListVehicleStops without the token was answered"
+fi
+client_token csdb-call --target csdb:50052 ListVehicleStops '{"vehicle":"docker-test-0"}' >"$out/stops.json" \
   || die "ListVehicleStops after the restart"
 grep -q '"trip": *"t1"' "$out/stops.json" || die "the announced stop did not survive the restart: $(cat "$out/stops.json")"
 say "csdb: SIGTERM -> exit 0, store kept across the restart"

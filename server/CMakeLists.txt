@@ -7,11 +7,17 @@ target_include_directories(evr_server_main PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evr_server_main PUBLIC evr_flags PRIVATE spdlog::spdlog fmt::fmt absl::strings Threads::Threads)
 evr_set_warnings(evr_server_main)
 
+# The limits both services put on their input and the helpers that check them (input_limits.h).
+add_library(evr_server_limits STATIC input_limits.cc)
+target_include_directories(evr_server_limits PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evr_server_limits PUBLIC absl::status absl::strings)
+evr_set_warnings(evr_server_limits)
+
 # --- CSDB ---------------------------------------------------------------------------------------
 if(TARGET evr_csdb)
   add_library(evr_csdb_service STATIC csdb_service.cc csdb_server.cc csdb_stations.cc)
   target_include_directories(evr_csdb_service PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_storage evr_import gRPC::grpc++ gRPC::grpc++_reflection)
+  target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_storage evr_import evr_server_limits gRPC::grpc++ gRPC::grpc++_reflection)
   evr_set_warnings(evr_csdb_service)
 
   add_executable(csdb-server csdb_main.cc)

@@ -16,11 +16,12 @@
 #include "absl/strings/str_cat.h"
 #include "proto/csdb.grpc.pb.h"
 #include "router/tools/flags.h"
+#include "router/tools/token_flags.h"
 
 namespace evr {
 namespace {
 
-constexpr char kUsage[] = R"(usage: csdb-call [--target HOST:PORT] [--token T] [--timeout-s S] METHOD [JSON]
+constexpr char kUsage[] = R"(usage: csdb-call [--target HOST:PORT] [--token-file FILE] [--timeout-s S] METHOD [JSON]
   METHOD is a method of evr.csdb.v1.Csdb (EstimateWaits, AnnounceStops, Watch, ...).
   JSON is the request (proto3 JSON, field names as in proto/csdb.proto); "-" reads it from stdin;
   default "{}". The answer goes to stdout as JSON; errors to stderr with the status code.
@@ -58,11 +59,12 @@ int Fail(const grpc::Status& s) {
 }
 
 int Run(int argc, char** argv) {
-  std::string target = "127.0.0.1:50052", token, method_name, json = "{}";
+  std::string target = "127.0.0.1:50052", method_name, json = "{}";
+  TokenFlags token_flags;
   double timeout_s = 30;
   Flags flags("csdb-call", kUsage);
   flags.String("--target", "HOST:PORT", &target, "the CSDB (default 127.0.0.1:50052)");
-  flags.String("--token", "T", &token, "bearer token for writes");
+  AddTokenFlags(flags, &token_flags, "for writes");
   flags.Value("--timeout-s", "S", "deadline of the call (default 30)", NumberIn(&timeout_s, 0, 1e6));
   auto keep = [](std::string* out) {
     return [out](const std::string& v) {
@@ -73,6 +75,8 @@ int Run(int argc, char** argv) {
   flags.Positional("METHOD", "a method of evr.csdb.v1.Csdb", keep(&method_name));
   flags.Positional("JSON", "the request; \"-\" reads stdin (default {})", keep(&json));
   if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
+  absl::StatusOr<std::string> token = ResolveToken(token_flags, "csdb-call");
+  if (!token.ok()) return flags.UsageError(token.status().message());
   if (json == "-") json.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
   // Referencing a generated type links proto/csdb.pb.cc and so registers its descriptors.
   const pb::ServiceDescriptor* service = csdb::v1::PingRequest::descriptor()->file()->FindServiceByName("Csdb");
@@ -93,7 +97,7 @@ int Run(int argc, char** argv) {
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() +
                    std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
-  if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+  if (!token->empty()) ctx.AddMetadata("authorization", "Bearer " + *token);
   const std::string path = "/" + service->full_name() + "/" + method->name();
   grpc::CompletionQueue cq;
   void* tag = nullptr;

@@ -11,6 +11,7 @@
 #include "csdb/sqlite_store.h"
 #include "router/tools/absl_fmt.h"
 #include "router/tools/flags.h"
+#include "router/tools/token_flags.h"
 #include "server/csdb_server.h"
 #include "server/csdb_stations.h"
 #include "server/server_main.h"
@@ -22,13 +23,15 @@ namespace {
 
 constexpr char kUsage[] = R"(usage:
   csdb-server --listen ADDR --store PATH (--dataset FILE | --stations FILE)
-              [--station-type fast|normal|all] [--token T] [--tls-cert FILE --tls-key FILE]
+              [--station-type fast|normal|all] [--token-file FILE [--protect-vehicle-reads]] [--tls-cert FILE --tls-key FILE]
               [--sync full|normal] [--drain-s S] [--port-file FILE]
               [--log-level debug|info|warn|error]
 
 --store PATH is a SQLite file (created if absent) or "none" for memory only.
 --dataset reads the stations of an evr-prepare data set; --stations a BNetzA register or
 id,name,lat,lon,points,kw CSV. Station i of the source is "stations/i".
+Writes need the bearer token of --token-file FILE or $EVR_TOKEN when one is set (--token T works
+too, but shows the token in the process list, with a warning).
 --listen 127.0.0.1:0 picks a free port; --port-file writes the port there once serving.
 )";
 
@@ -38,6 +41,7 @@ struct Options {
   std::string store;
   std::string dataset, stations;
   StationFilter filter;
+  TokenFlags token;
   bool sync_full = true;
 };
 
@@ -57,7 +61,9 @@ void AddFlags(Flags& flags, Options& o) {
     }
     return absl::OkStatus();
   });
-  flags.String("--token", "T", &o.server.token, "bearer token writes must carry");
+  AddTokenFlags(flags, &o.token, "writes must carry");
+  flags.Switch("--protect-vehicle-reads", &o.server.protect_vehicle_reads, true,
+               "ListVehicleStops and Watch need the token too (they show where a vehicle will be)");
   flags.String("--tls-cert", "FILE", &o.server.tls_cert_file, "TLS certificate (PEM)");
   flags.String("--tls-key", "FILE", &o.server.tls_key_file, "TLS private key (PEM)");
   flags.Value("--sync", "full|normal", "SQLite synchronous mode (default full)", [&o](const std::string& v) {
@@ -80,12 +86,21 @@ int Run(int argc, char** argv) {
     return flags.UsageError("exactly one of --dataset FILE and --stations FILE is required");
   }
   spdlog::set_level(spdlog::level::from_str(o.main.log_level));
+  absl::StatusOr<std::string> token = ResolveToken(o.token, "csdb-server");
+  if (!token.ok()) return flags.UsageError(token.status().message());
+  o.server.token = *std::move(token);
+  if (o.server.protect_vehicle_reads && o.server.token.empty()) {
+    return flags.UsageError("--protect-vehicle-reads needs a token (--token-file FILE or $EVR_TOKEN)");
+  }
 
   const sigset_t signals = server::BlockTerminationSignals();
 
-  absl::StatusOr<std::vector<csdb::Station>> stations = o.dataset.empty()
-                                                            ? server::LoadStationsFromFile(o.stations, o.filter)
-                                                            : server::LoadStationsFromDataSet(o.dataset);
+  ImportIssues issues;
+  absl::StatusOr<std::vector<csdb::Station>> stations =
+      o.dataset.empty() ? server::LoadStationsFromFile(o.stations, o.filter, &issues)
+                        : server::LoadStationsFromDataSet(o.dataset);
+  if (issues.count() > 0) spdlog::warn("{}: {} rows left out, the first:", o.stations, issues.count());
+  for (const std::string& issue : issues.first_messages()) spdlog::warn("  {}", issue);
   if (!stations.ok()) {
     spdlog::error("stations: {}", stations.status().message());
     return 1;

@@ -52,8 +52,11 @@ absl::StatusOr<std::unique_ptr<CsdbServer>> CsdbServer::Start(csdb::Database* db
     ssl.pem_key_cert_pairs.push_back({*key, *cert});
     credentials = grpc::SslServerCredentials(ssl);
   }
+  if (options.protect_vehicle_reads && options.token.empty()) {
+    return absl::InvalidArgumentError("protecting the vehicle reads needs a token");
+  }
   std::unique_ptr<CsdbServer> s(new CsdbServer());
-  s->service_ = std::make_unique<CsdbService>(db, CsdbService::Options{options.token});
+  s->service_ = std::make_unique<CsdbService>(db, CsdbService::Options{options.token, options.protect_vehicle_reads});
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;

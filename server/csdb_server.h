@@ -17,6 +17,7 @@ struct CsdbServerOptions {
   std::string listen = "127.0.0.1:50052";   // port 0: pick a free one (see port())
   std::string token;                        // bearer token for write methods
   std::string tls_cert_file, tls_key_file;  // both set: TLS, else plaintext
+  bool protect_vehicle_reads = false;       // with a token: ListVehicleStops and Watch need it too
 };
 
 // A running csdb gRPC server: the Csdb service, grpc.health.v1 and server reflection.

@@ -8,6 +8,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "server/input_limits.h"
 
 namespace evr::server {
 namespace {
@@ -18,9 +19,18 @@ using csdb::TimeMs;
 // The window of EstimateWaitProfiles when the request names none.
 constexpr DurationMs kDefaultProfileHorizon = 48 * csdb::kMsPerHour;
 
+// An absolute time in whole milliseconds (NaN, infinite, negative: the core's messages), and in
+// the documented window (input_limits.h).
+absl::StatusOr<TimeMs> ParseTime(double seconds, absl::string_view what) {
+  absl::StatusOr<TimeMs> t = csdb::TimeFromSeconds(seconds, what);
+  if (!t.ok()) return t;
+  if (absl::Status s = CheckEpoch(seconds, what); !s.ok()) return s;
+  return t;
+}
+
 absl::StatusOr<std::optional<TimeMs>> ParseNow(bool has_now, double now) {
   if (!has_now) return std::optional<TimeMs>();
-  absl::StatusOr<TimeMs> t = csdb::TimeFromSeconds(now, "now");
+  absl::StatusOr<TimeMs> t = ParseTime(now, "now");
   if (!t.ok()) return t.status();
   return std::optional<TimeMs>(*t);
 }
@@ -64,14 +74,14 @@ void FillEstimate(const csdb::Estimate& e, csdbpb::WaitEstimate* out) {
 
 grpc::Status ToGrpc(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
-  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
+  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), BoundedMessage(status.message()));
 }
 
 absl::StatusOr<uint32_t> ParseStationName(absl::string_view name) {
   absl::string_view id = name;
   uint32_t value = 0;
   if (!absl::ConsumePrefix(&id, "stations/") || !absl::SimpleAtoi(id, &value)) {
-    return absl::InvalidArgumentError(absl::StrCat("station name must be 'stations/{id}', got '", name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat("station name must be 'stations/{id}', got ", Quoted(name)));
   }
   return value;
 }
@@ -80,11 +90,20 @@ absl::StatusOr<std::string> ParseScenarioName(absl::string_view name) {
   if (name.empty()) return std::string(csdb::kDefaultScenario);
   absl::string_view id = name;
   if (!absl::ConsumePrefix(&id, "scenarios/")) {
-    return absl::InvalidArgumentError(absl::StrCat("scenario name must be 'scenarios/{name}', got '", name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat("scenario name must be 'scenarios/{name}', got ", Quoted(name)));
   }
   if (absl::Status s = csdb::CheckScenarioName(id); !s.ok()) return s;
   return std::string(id);
 }
+
+namespace {
+
+absl::Status CheckVehicleAndTrip(absl::string_view vehicle, absl::string_view trip) {
+  if (absl::Status s = CheckLength(vehicle, "vehicle", kMaxIdBytes); !s.ok()) return s;
+  return CheckLength(trip, "trip", kMaxIdBytes);
+}
+
+}  // namespace
 
 CsdbService::CsdbService(csdb::Database* db, Options options) : db_(db), options_(std::move(options)) {}
 
@@ -100,8 +119,8 @@ grpc::Status CsdbService::Admit(grpc::CallbackServerContext* ctx, bool write) co
     if (it == md.end()) {
       return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "write methods need 'authorization: Bearer <token>'");
     }
-    const std::string_view value(it->second.data(), it->second.size());
-    if (value != "Bearer " + options_.token) {
+    const absl::string_view value(it->second.data(), it->second.size());
+    if (!ConstantTimeEquals(value, absl::StrCat("Bearer ", options_.token))) {
       return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "wrong bearer token");
     }
   }
@@ -136,6 +155,11 @@ void CsdbService::FinishWhenDurable(grpc::ServerUnaryReactor* reactor, const abs
     return reactor;                             \
   }                                             \
   auto lhs = *std::move(lhs##_or)
+#define EVR_CHECK_OR_FINISH(expr)                               \
+  if (absl::Status check_status = (expr); !check_status.ok()) { \
+    reactor->Finish(ToGrpc(check_status));                      \
+    return reactor;                                             \
+  }
 
 grpc::ServerUnaryReactor* CsdbService::GetStation(grpc::CallbackServerContext* ctx,
                                                   const csdbpb::GetStationRequest* req, csdbpb::Station* resp) {
@@ -170,7 +194,8 @@ grpc::ServerUnaryReactor* CsdbService::ListStations(grpc::CallbackServerContext*
   }
   const size_t size = req->page_size() == 0 ? 1000 : static_cast<size_t>(req->page_size());
   size_t start = 0;
-  if (!req->page_token().empty() && !absl::SimpleAtoi(req->page_token(), &start)) {
+  if (!req->page_token().empty() &&
+      (req->page_token().size() > kMaxPageTokenBytes || !absl::SimpleAtoi(req->page_token(), &start))) {
     reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "bad page_token"));
     return reactor;
   }
@@ -185,6 +210,7 @@ grpc::ServerUnaryReactor* CsdbService::CreateScenario(grpc::CallbackServerContex
                                                       const csdbpb::CreateScenarioRequest* req,
                                                       csdbpb::Scenario* resp) {
   EVR_ADMIT(true);
+  EVR_CHECK_OR_FINISH(CheckLength(req->scenario_id(), "scenario_id", kMaxResourceNameBytes));
   csdb::ScenarioRow row{req->scenario_id(), req->scenario().weekday_statistics(), req->scenario().learn_statistics()};
   FillScenario(row, resp);
   FinishWhenDurable(reactor, db_->CreateScenario(row));
@@ -235,6 +261,7 @@ grpc::ServerUnaryReactor* CsdbService::AnnounceStops(grpc::CallbackServerContext
   EVR_ADMIT(true);
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
   EVR_ASSIGN_OR_FINISH(now, ParseNow(req->has_now(), req->now()));
+  EVR_CHECK_OR_FINISH(CheckVehicleAndTrip(req->vehicle(), req->trip()));
   if (static_cast<size_t>(req->stops_size()) > db_->options().max_batch) {
     reactor->Finish(grpc::Status(
         grpc::StatusCode::INVALID_ARGUMENT,
@@ -245,7 +272,7 @@ grpc::ServerUnaryReactor* CsdbService::AnnounceStops(grpc::CallbackServerContext
   stops.reserve(static_cast<size_t>(req->stops_size()));
   for (const csdbpb::PlannedStop& p : req->stops()) {
     EVR_ASSIGN_OR_FINISH(station, ParseStationName(p.station()));
-    EVR_ASSIGN_OR_FINISH(arrival, Prefixed(csdb::TimeFromSeconds(p.arrival_time(), "arrival_time"), "stop", p.index()));
+    EVR_ASSIGN_OR_FINISH(arrival, Prefixed(ParseTime(p.arrival_time(), "arrival_time"), "stop", p.index()));
     EVR_ASSIGN_OR_FINISH(
         duration, Prefixed(csdb::DurationFromSeconds(p.charging_duration(), "charging_duration"), "stop", p.index()));
     stops.push_back({p.index(), csdb::StationId(station), arrival, duration});
@@ -267,6 +294,7 @@ grpc::ServerUnaryReactor* CsdbService::CancelStops(grpc::CallbackServerContext* 
   EVR_ADMIT(true);
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
   EVR_ASSIGN_OR_FINISH(now, ParseNow(req->has_now(), req->now()));
+  EVR_CHECK_OR_FINISH(CheckVehicleAndTrip(req->vehicle(), req->trip()));
   int removed = 0;
   absl::StatusOr<csdb::Written> written =
       db_->CancelStops(scenario, req->vehicle(), req->trip(),
@@ -279,8 +307,9 @@ grpc::ServerUnaryReactor* CsdbService::CancelStops(grpc::CallbackServerContext* 
 grpc::ServerUnaryReactor* CsdbService::ListVehicleStops(grpc::CallbackServerContext* ctx,
                                                         const csdbpb::ListVehicleStopsRequest* req,
                                                         csdbpb::ListVehicleStopsResponse* resp) {
-  EVR_ADMIT(false);
+  EVR_ADMIT(options_.protect_vehicle_reads);
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
+  EVR_CHECK_OR_FINISH(CheckLength(req->vehicle(), "vehicle", kMaxIdBytes));
   EVR_ASSIGN_OR_FINISH(stops, db_->VehicleStops(scenario, req->vehicle()));
   for (const auto& [key, spec] : stops) {
     csdbpb::VehicleStop* v = resp->add_stops();
@@ -301,12 +330,20 @@ grpc::ServerUnaryReactor* CsdbService::ReportStatus(grpc::CallbackServerContext*
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
   EVR_ASSIGN_OR_FINISH(station, ParseStationName(req->station()));
   EVR_ASSIGN_OR_FINISH(now, ParseNow(req->has_now(), req->now()));
+  if (static_cast<size_t>(req->charge_points_size()) > db_->options().max_batch) {
+    reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                 absl::StrCat(req->charge_points_size(), " charge point reports in one call; at most ",
+                                              db_->options().max_batch, " are accepted")));
+    return reactor;
+  }
   std::vector<csdb::PointUpdate> updates;
+  updates.reserve(static_cast<size_t>(req->charge_points_size()));
   for (const csdbpb::ChargePointStatus& p : req->charge_points()) {
+    EVR_CHECK_OR_FINISH(CheckLength(p.status(), "status", kMaxStatusBytes));
     EVR_ASSIGN_OR_FINISH(status, csdb::ParsePointStatus(p.status()));
     std::optional<TimeMs> end;
     if (p.has_expected_end_time()) {
-      EVR_ASSIGN_OR_FINISH(e, csdb::TimeFromSeconds(p.expected_end_time(), "expected_end_time"));
+      EVR_ASSIGN_OR_FINISH(e, ParseTime(p.expected_end_time(), "expected_end_time"));
       end = e;
     }
     updates.push_back({p.charge_point(), status, end});
@@ -356,7 +393,7 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaits(grpc::CallbackServerContext
   for (int i = 0; i < req->queries_size(); ++i) {
     const csdbpb::WaitQuery& q = req->queries(i);
     EVR_ASSIGN_OR_FINISH(station, ParseStationName(q.station()));
-    EVR_ASSIGN_OR_FINISH(arrival, Prefixed(csdb::TimeFromSeconds(q.arrival_time(), "arrival_time"), "query", i));
+    EVR_ASSIGN_OR_FINISH(arrival, Prefixed(ParseTime(q.arrival_time(), "arrival_time"), "query", i));
     queries.push_back({csdb::StationId(station), arrival});
   }
   std::vector<csdb::Estimate> estimates;
@@ -396,7 +433,7 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaitProfiles(grpc::CallbackServer
   const TimeMs now = db_->Now(now_opt);
   TimeMs until = now + kDefaultProfileHorizon;
   if (req->window_case() == csdbpb::EstimateWaitProfilesRequest::kUntil) {
-    EVR_ASSIGN_OR_FINISH(t, csdb::TimeFromSeconds(req->until(), "until"));
+    EVR_ASSIGN_OR_FINISH(t, ParseTime(req->until(), "until"));
     until = t;
   } else if (req->window_case() == csdbpb::EstimateWaitProfilesRequest::kHorizon) {
     const double h = req->horizon();
@@ -445,11 +482,21 @@ grpc::ServerUnaryReactor* CsdbService::Ping(grpc::CallbackServerContext* ctx, co
 // the change) and are queued; one write is in flight at a time. Deletes itself in OnDone.
 class CsdbService::WatchReactor final : public grpc::ServerWriteReactor<csdbpb::WaitChange> {
  public:
-  WatchReactor(CsdbService* service, const csdbpb::WatchRequest* req) : service_(service) {
+  // `admitted`: the token check's answer; the stream ends at once when it is not ok.
+  WatchReactor(CsdbService* service, const csdbpb::WatchRequest* req, const grpc::Status& admitted)
+      : service_(service) {
+    if (!admitted.ok()) {
+      Finish(admitted);
+      return;
+    }
     absl::StatusOr<std::string> scenario = ParseScenarioName(req->scenario());
     absl::StatusOr<std::optional<TimeMs>> now = ParseNow(req->has_now(), req->now());
     absl::StatusOr<DurationMs> threshold = csdb::DurationFromSeconds(req->threshold(), "threshold");
-    absl::Status bad = !scenario.ok() ? scenario.status() : !now.ok() ? now.status() : threshold.status();
+    const absl::Status vehicle = CheckLength(req->vehicle(), "vehicle", kMaxIdBytes);
+    absl::Status bad = !scenario.ok()  ? scenario.status()
+                       : !now.ok()     ? now.status()
+                       : !vehicle.ok() ? vehicle
+                                       : threshold.status();
     if (!bad.ok()) {
       Finish(ToGrpc(bad));
       return;
@@ -553,11 +600,10 @@ class CsdbService::WatchReactor final : public grpc::ServerWriteReactor<csdbpb::
 
 grpc::ServerWriteReactor<csdbpb::WaitChange>* CsdbService::Watch(grpc::CallbackServerContext* ctx,
                                                                  const csdbpb::WatchRequest* req) {
-  auto* reactor = new WatchReactor(this, req);
+  auto* reactor = new WatchReactor(this, req, Admit(ctx, options_.protect_vehicle_reads));
   std::lock_guard<std::mutex> lock(watches_mu_);
   watches_.insert(reactor);
   if (shutting_down_) reactor->End(grpc::Status(grpc::StatusCode::UNAVAILABLE, "server is shutting down"));
-  (void)ctx;
   return reactor;
 }
 

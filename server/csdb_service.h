@@ -21,6 +21,9 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
  public:
   struct Options {
     std::string token;  // non-empty: write methods need "authorization: Bearer <token>"
+    // With a token: ListVehicleStops and Watch need it too, since they show where a vehicle
+    // will be (a vehicle's stops are personal data; the station-level reads stay open).
+    bool protect_vehicle_reads = false;
   };
   CsdbService(csdb::Database* db, Options options);
   ~CsdbService() override;

@@ -5,7 +5,7 @@ add_library(evr_router_service STATIC
   ${CMAKE_CURRENT_LIST_DIR}/router_server.cc
   ${CMAKE_CURRENT_LIST_DIR}/csdb_oracle.cc)
 target_include_directories(evr_router_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evr_router_service PUBLIC evr_planner evr_storage evr_export evr_proto gRPC::grpc++ gRPC::grpc++_reflection
+target_link_libraries(evr_router_service PUBLIC evr_planner evr_storage evr_export evr_proto evr_server_limits gRPC::grpc++ gRPC::grpc++_reflection
                       Threads::Threads)
 evr_set_warnings(evr_router_service)
 

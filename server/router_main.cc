@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_split.h"
 #include "router/tools/absl_fmt.h"
 #include "router/tools/flags.h"
 #include "server/router_server.h"
@@ -16,11 +18,12 @@ namespace evr {
 namespace {
 
 constexpr char kUsage[] = R"(usage:
-  router-server --dataset FILE [--listen ADDR] [--csdb ADDR] [--threads N] [--drain-s S]
-                [--port-file FILE] [--log-level debug|info|warn|error]
+  router-server --dataset FILE [--listen ADDR] [--csdb ADDR] [--csdb-allow ADDR,...] [--threads N]
+                [--drain-s S] [--port-file FILE] [--log-level debug|info|warn|error]
 
 --listen defaults to 127.0.0.1:50051; 127.0.0.1:0 picks a free port (--port-file writes it
-there once serving). --csdb is the CSDB plans ask for waits unless a request names another.
+there once serving). --csdb is the CSDB plans ask for waits; a request may name another only if
+it is on --csdb-allow (any other csdb.address is PERMISSION_DENIED: the router dials nothing else).
 --threads is the number of searches run at once (default: one per core); more calls queue.
 SIGTERM/SIGINT: health NOT_SERVING, in-flight calls drain for up to --drain-s (default 5) s.
 )";
@@ -37,6 +40,13 @@ int Run(int argc, char** argv) {
   Flags flags("router-server", kUsage);
   flags.String("--dataset", "FILE", &options.server.dataset, "the evr-prepare data set to serve (required)");
   flags.String("--csdb", "ADDR", &options.server.csdb, "the CSDB plans ask for waits");
+  flags.Repeated("--csdb-allow", "ADDR,...", "further CSDBs requests may name (repeatable; default none)",
+                 [&](const std::string& v) {
+                   for (absl::string_view a : absl::StrSplit(v, ',', absl::SkipWhitespace())) {
+                     options.server.csdb_allow.emplace_back(absl::StripAsciiWhitespace(a));
+                   }
+                   return absl::OkStatus();
+                 });
   flags.Value("--threads", "N", "searches run at once (default: one per core)", [&](const std::string& v) {
     if (!IntIn(&options.server.threads, 1, 1024)(v).ok()) {
       return absl::InvalidArgumentError("must be a number in [1, 1024]");

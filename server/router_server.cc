@@ -25,8 +25,9 @@ absl::StatusOr<std::unique_ptr<RouterServer>> RouterServer::Start(const RouterSe
                         absl::StrCat("'", options.dataset, "' has no usable routing data: ", data.status().message()));
   }
   s->data_ = *std::move(data);
-  s->service_ = std::make_unique<RouterService>(*s->dataset_, s->data_,
-                                                RouterService::Options{options.dataset, options.csdb, options.threads});
+  s->service_ = std::make_unique<RouterService>(
+      *s->dataset_, s->data_,
+      RouterService::Options{options.dataset, options.csdb, options.csdb_allow, options.threads});
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;

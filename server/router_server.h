@@ -4,6 +4,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <grpcpp/grpcpp.h>
 
@@ -18,6 +19,7 @@ struct RouterServerOptions {
   std::string listen = "127.0.0.1:50051";  // port 0: pick a free one (see port())
   std::string dataset;                     // the data set file to map
   std::string csdb;                        // default CSDB address; empty: none
+  std::vector<std::string> csdb_allow;     // further CSDB addresses requests may name
   int threads = 0;                         // search workers; 0: one per core
 };
 

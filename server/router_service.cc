@@ -16,6 +16,7 @@
 #include "router/model/vehicle.h"
 #include "router/network/network_summary.h"
 #include "router/planner/planner.h"
+#include "server/input_limits.h"
 
 namespace evr::server {
 namespace {
@@ -28,7 +29,7 @@ constexpr auto kMaxCsdbBudget = std::chrono::seconds(30);
 grpc::Status ToGrpc(const absl::Status& s) {
   if (s.ok()) return grpc::Status::OK;
   // absl and gRPC share the canonical code numbers.
-  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
+  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), BoundedMessage(s.message()));
 }
 
 std::chrono::steady_clock::time_point SteadyDeadline(std::chrono::system_clock::time_point deadline) {
@@ -41,21 +42,15 @@ double WallClockSeconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// Optional proto doubles: unset keeps the default, set must be finite.
-absl::Status CheckFinite(double v, const char* field) {
-  if (!std::isfinite(v)) return absl::InvalidArgumentError(absl::StrCat(field, " must be a finite number, got ", v));
-  return absl::OkStatus();
-}
-
 absl::StatusOr<uint32_t> ParseStation(const std::string& name, uint32_t station_count) {
   absl::string_view id = name;
   uint32_t index = 0;
   if (!absl::ConsumePrefix(&id, "stations/") || id.empty() || !absl::ascii_isdigit(static_cast<unsigned char>(id[0])) ||
       !absl::SimpleAtoi(id, &index)) {
-    return absl::InvalidArgumentError(absl::StrCat("station name must be 'stations/{id}', got '", name, "'"));
+    return absl::InvalidArgumentError(absl::StrCat("station name must be 'stations/{id}', got ", Quoted(name)));
   }
   if (index >= station_count) {
-    return absl::NotFoundError(absl::StrCat("unknown station '", name, "': the data set has ", station_count,
+    return absl::NotFoundError(absl::StrCat("unknown station ", Quoted(name), ": the data set has ", station_count,
                                             " stations (0..", station_count == 0 ? 0 : station_count - 1, ")"));
   }
   return index;
@@ -78,16 +73,23 @@ struct Resolved {
   double distance_m = 0;
 };
 
-absl::StatusOr<double> SnapLimit(double max_snap_distance_m) {
-  if (std::isnan(max_snap_distance_m) || max_snap_distance_m < 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_snap_distance_m must be >= 0 (0: 5000 m), got ", max_snap_distance_m));
+// How far a location may be snapped, and the call's interrupt, which the snap search polls.
+struct SnapBound {
+  double max_m = kDefaultSnapM;
+  const Interrupt* interrupt = nullptr;
+};
+
+// The limit is capped because the search's cost grows with it, and a request may not buy CPU.
+absl::StatusOr<SnapBound> SnapLimit(double max_snap_distance_m, const Interrupt& interrupt) {
+  if (!(max_snap_distance_m >= 0 && max_snap_distance_m <= kMaxSnapDistanceM)) {
+    return absl::InvalidArgumentError(absl::StrCat("max_snap_distance_m must be in [0, ", kMaxSnapDistanceM,
+                                                   "] m (0: 5000 m), got ", max_snap_distance_m));
   }
-  return max_snap_distance_m == 0 ? kDefaultSnapM : max_snap_distance_m;
+  return SnapBound{max_snap_distance_m == 0 ? kDefaultSnapM : max_snap_distance_m, &interrupt};
 }
 
 absl::StatusOr<Resolved> Resolve(const RoadNetworkView& net, const NodeSnapper& snapper, const routerpb::Waypoint& w,
-                                 double snap_m, const char* which) {
+                                 const SnapBound& snap, const char* which) {
   const auto prefixed = [which](const absl::Status& s) {
     return absl::Status(s.code(), absl::StrCat(which, ": ", s.message()));
   };
@@ -95,7 +97,7 @@ absl::StatusOr<Resolved> Resolve(const RoadNetworkView& net, const NodeSnapper& 
   switch (w.point_case()) {
     case routerpb::Waypoint::kLocation: {
       const LatLon p{w.location().lat(), w.location().lng()};
-      absl::StatusOr<NodeSnapper::Result> snapped = snapper.Snap(p, snap_m);
+      absl::StatusOr<NodeSnapper::Result> snapped = snapper.Snap(p, snap.max_m, snap.interrupt);
       if (!snapped.ok()) return prefixed(snapped.status());
       r.node = snapped->node;
       r.distance_m = snapped->distance_m;
@@ -176,7 +178,23 @@ absl::StatusOr<Strategy> ToStrategy(routerpb::Strategy s) {
   }
 }
 
+// The ranges beyond ValidateVehicle's: a battery or a charging power can be valid for the model
+// and still absurd (1e-300 kW charges for 1e305 s), and the planner's sums must stay finite.
+absl::Status CheckVehicleRanges(const routerpb::Vehicle& v) {
+  if (absl::Status s = CheckLength(v.preset(), "vehicle.preset", kMaxPresetBytes); !s.ok()) return s;
+  if (v.has_battery_kwh() && !(v.battery_kwh() > 0 && v.battery_kwh() <= kMaxBatteryKwh)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("vehicle.battery_kwh must be in (0, ", kMaxBatteryKwh, "] kWh, got ", v.battery_kwh()));
+  }
+  if (v.has_max_charge_kw() && !(v.max_charge_kw() >= kMinChargeKw && v.max_charge_kw() <= kMaxChargeKw)) {
+    return absl::InvalidArgumentError(absl::StrCat("vehicle.max_charge_kw must be in [", kMinChargeKw, ", ",
+                                                   kMaxChargeKw, "] kW (unset: no cap), got ", v.max_charge_kw()));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v) {
+  if (absl::Status s = CheckVehicleRanges(v); !s.ok()) return s;
   Vehicle car;
   if (!v.preset().empty()) {
     absl::StatusOr<Vehicle> preset = VehicleFromPreset(v.preset());
@@ -234,6 +252,11 @@ absl::Status ApplyStationFilter(const routerpb::StationFilter& filter, const Roa
     return absl::InvalidArgumentError(
         absl::StrCat("station_filter.min_power_kw must be >= 0, got ", filter.min_power_kw()));
   }
+  if (static_cast<size_t>(filter.exclude_stations_size()) > kMaxExcludedStations) {
+    return absl::InvalidArgumentError(absl::StrCat("station_filter.exclude_stations has ",
+                                                   filter.exclude_stations_size(), " entries; at most ",
+                                                   kMaxExcludedStations, " are accepted"));
+  }
   if (filter.min_power_kw() > 0 || filter.exclude_stations_size() > 0) {
     plan_req->station_excluded.assign(net.station_count(), false);
     for (uint32_t s = 0; s < net.station_count(); ++s) {
@@ -257,8 +280,9 @@ absl::StatusOr<PlanRequest> ToPlanRequest(const routerpb::PlanChargingRouteReque
   plan_req.origin_station = from.station;
   plan_req.destination = to.node;
   plan_req.with_paths = true;
-  if (absl::Status s = CheckFinite(req.departure_time(), "departure_time"); !s.ok()) return s;
-  if (req.departure_time() < 0) return absl::InvalidArgumentError("departure_time must be >= 0 (0: now)");
+  if (req.departure_time() != 0) {
+    if (absl::Status s = CheckEpoch(req.departure_time(), "departure_time (0: now)"); !s.ok()) return s;
+  }
   plan_req.departure_s = req.departure_time() == 0 ? WallClockSeconds() : req.departure_time();
   absl::StatusOr<Vehicle> car = ToVehicle(req.vehicle());
   if (!car.ok()) return car.status();
@@ -438,7 +462,7 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
     call->Finish(ToGrpc(s));
     return call;
   };
-  absl::StatusOr<double> snap_m = SnapLimit(req->max_snap_distance_m());
+  absl::StatusOr<SnapBound> snap_m = SnapLimit(req->max_snap_distance_m(), call->interrupt());
   if (!snap_m.ok()) return fail(snap_m.status());
   absl::StatusOr<Resolved> from = Resolve(data_.network, snapper_, req->origin(), *snap_m, "origin");
   if (!from.ok()) return fail(from.status());
@@ -490,19 +514,37 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
   return call;
 }
 
+// Whether a request may name `address`: only the server's --csdb and its --csdb-allow list, so
+// that a client cannot make the router dial anything else (and learn from the errors what lies
+// behind it). One message for every refused address: the answer must not tell them apart.
+absl::Status RouterService::CheckCsdbAddress(const std::string& address) const {
+  if (address == options_.csdb_address) return absl::OkStatus();
+  for (const std::string& allowed : options_.csdb_allow) {
+    if (address == allowed) return absl::OkStatus();
+  }
+  return absl::PermissionDeniedError(
+      "csdb.address is not a CSDB this router may ask: leave it empty for the server's --csdb, or name one of its "
+      "--csdb-allow addresses");
+}
+
 // The CSDB a plan asks for its waits: none (`stub` left empty) unless csdb.enabled; with it, the
-// request's address or the server's default, and the oracle's options. `fallback_now`: waits are
-// wanted but there is no CSDB to ask, and the request allows zero waits instead.
+// request's address (which must be allowed) or the server's default, and the oracle's options.
+// `fallback_now`: waits are wanted but there is no CSDB to ask, and the request allows zero waits
+// instead.
 absl::Status RouterService::ChooseCsdb(const routerpb::CsdbOptions& csdb,
                                        std::chrono::system_clock::time_point call_deadline,
                                        std::shared_ptr<csdb::v1::Csdb::Stub>* stub, CsdbOracle::Options* oracle_options,
                                        bool* fallback_now) {
   if (!csdb.enabled()) return absl::OkStatus();
+  if (!csdb.address().empty()) {
+    if (absl::Status s = CheckCsdbAddress(csdb.address()); !s.ok()) return s;
+  }
   const std::string& address = csdb.address().empty() ? options_.csdb_address : csdb.address();
   if (csdb.has_now()) {
-    if (absl::Status s = CheckFinite(csdb.now(), "csdb.now"); !s.ok()) return s;
+    if (absl::Status s = CheckEpoch(csdb.now(), "csdb.now"); !s.ok()) return s;
     oracle_options->now = csdb.now();
   }
+  if (absl::Status s = CheckLength(csdb.scenario(), "csdb.scenario", kMaxResourceNameBytes); !s.ok()) return s;
   if (address.empty()) {
     if (!csdb.fallback_to_zero_waits()) {
       return absl::InvalidArgumentError(
@@ -530,7 +572,7 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
     return call;
   };
   const RoadNetworkView& net = data_.network;
-  absl::StatusOr<double> snap_m = SnapLimit(req->max_snap_distance_m());
+  absl::StatusOr<SnapBound> snap_m = SnapLimit(req->max_snap_distance_m(), call->interrupt());
   if (!snap_m.ok()) return fail(snap_m.status());
   absl::StatusOr<Resolved> from = Resolve(net, snapper_, req->origin(), *snap_m, "origin");
   if (!from.ok()) return fail(from.status());

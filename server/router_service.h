@@ -40,7 +40,9 @@ class RouterService final : public routerpb::Router::CallbackService {
   struct Options {
     std::string dataset_path;  // reported by GetDatasetInfo
     std::string csdb_address;  // default CSDB for plans; empty: requests must name one
-    int threads = 0;           // 0: std::thread::hardware_concurrency()
+    // Further CSDBs a request may name in csdb.address; any other is PERMISSION_DENIED.
+    std::vector<std::string> csdb_allow;
+    int threads = 0;  // 0: std::thread::hardware_concurrency()
   };
   // `dataset` and `data` must outlive the service.
   RouterService(const DataSet& dataset, const RoutingData& data, Options options);
@@ -72,6 +74,7 @@ class RouterService final : public routerpb::Router::CallbackService {
   void WorkerLoop();
   // PlanChargingRoute's steps: on the gRPC thread, which CSDB to ask for waits (if any); on a
   // worker, the plan and the answer.
+  absl::Status CheckCsdbAddress(const std::string& address) const;
   absl::Status ChooseCsdb(const routerpb::CsdbOptions& csdb, std::chrono::system_clock::time_point call_deadline,
                           std::shared_ptr<csdb::v1::Csdb::Stub>* stub, CsdbOracle::Options* oracle_options,
                           bool* fallback_now);

@@ -18,3 +18,14 @@ if(TARGET evr_csdb AND EVR_CSDB_TEST_SOURCES)
   evr_set_warnings(evr_csdb_tests)
   catch_discover_tests(evr_csdb_tests TEST_PREFIX "csdb: " PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The bearer token out of the command line, protected vehicle reads and oversized station rows,
+# with the real programs.
+if(TARGET csdb-server AND TARGET csdb-call)
+  add_test(NAME token_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/token_cli_test.sh $<TARGET_FILE:csdb-server>
+           $<TARGET_FILE:csdb-call>)
+endif()
+
+# docker/entrypoint.sh hands the token over as a file, never on a command line.
+add_test(NAME docker_entrypoint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/entrypoint_test.sh
+         ${PROJECT_SOURCE_DIR}/docker/entrypoint.sh)

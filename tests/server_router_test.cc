@@ -89,11 +89,13 @@ struct Router {
   std::shared_ptr<grpc::Channel> channel;
   std::unique_ptr<pb::Router::Stub> stub;
 
-  explicit Router(const std::string& dataset, const std::string& csdb = "", int threads = 2) {
+  explicit Router(const std::string& dataset, const std::string& csdb = "", int threads = 2,
+                  std::vector<std::string> csdb_allow = {}) {
     RouterServerOptions o;
     o.listen = "127.0.0.1:0";
     o.dataset = dataset;
     o.csdb = csdb;
+    o.csdb_allow = std::move(csdb_allow);
     o.threads = threads;
     auto started = RouterServer::Start(o);
     REQUIRE(started.ok());
@@ -574,7 +576,7 @@ TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAI
           "[router_server]") {
   EVR_REQUIRE_DATASET(path, "germany");
   Csdb csdb(path);
-  Router r(path, csdb.address);
+  Router r(path, csdb.address, 2, {"127.0.0.1:1"});  // allowed, but no CSDB listens there
   pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
   req.mutable_csdb()->set_enabled(true);
   req.mutable_csdb()->set_now(kDepart);

@@ -6,7 +6,7 @@ evr_set_warnings(evr_cli)
 
 # Every program's command line: CLI11 behind router/tools/flags.h. It links no router module
 # (dataset.h is read for its format number only), so csdb-call and evr-health can use it too.
-add_library(evr_flags STATIC flags.cc)
+add_library(evr_flags STATIC flags.cc token_flags.cc)
 target_include_directories(evr_flags PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(evr_flags PRIVATE EVR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(evr_flags PUBLIC absl::status absl::strings PRIVATE CLI11::CLI11)

@@ -25,9 +25,9 @@ absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromDataSet(const std::st
   // the points are allocated right below, and a count nobody checked would size that memory.
   uint64_t total_points = 0;
   for (uint32_t points : view->station_points) {
-    if (points < 1 || points > kMaxStationPoints) {
-      return absl::DataLossError(
-          absl::StrCat(path, ": a station has ", points, " charge points (1..", kMaxStationPoints, " are supported)"));
+    if (points > kMaxStationPoints) {
+      return absl::DataLossError(absl::StrCat(path, ": a station has ", points, " charge points (at most ",
+                                              kMaxStationPoints, " are supported)"));
     }
     total_points += points;
   }

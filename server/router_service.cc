@@ -25,6 +25,9 @@ constexpr double kDefaultSnapM = 5000;
 constexpr int kPolylinePrecision = 6;
 // A CSDB call without a router deadline still must not hang a worker forever.
 constexpr auto kMaxCsdbBudget = std::chrono::seconds(30);
+// Searches stop here whatever the client's deadline: the longest plans (the generated country)
+// take seconds, so this only bounds calls that set no deadline.
+constexpr auto kMaxCallTime = std::chrono::minutes(10);
 
 grpc::Status ToGrpc(const absl::Status& s) {
   if (s.ok()) return grpc::Status::OK;
@@ -32,9 +35,11 @@ grpc::Status ToGrpc(const absl::Status& s) {
   return grpc::Status(static_cast<grpc::StatusCode>(s.code()), BoundedMessage(s.message()));
 }
 
+// The call's deadline on the steady clock, at most kMaxCallTime away: a call without a deadline
+// (gRPC's is then infinite) must not hold a worker for ever.
 std::chrono::steady_clock::time_point SteadyDeadline(std::chrono::system_clock::time_point deadline) {
-  const auto left = deadline - std::chrono::system_clock::now();
-  if (left > std::chrono::hours(24 * 365)) return std::chrono::steady_clock::time_point::max();
+  const auto left =
+      std::min<std::chrono::system_clock::duration>(deadline - std::chrono::system_clock::now(), kMaxCallTime);
   return std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(left);
 }
 

@@ -276,7 +276,7 @@ TEST_CASE("CSDB limits: a data set with a station beyond the limits is refused b
   absl::StatusOr<std::vector<csdb::Station>> huge = load_with(2147483647, 50);
   CHECK(huge.status().code() == absl::StatusCode::kDataLoss);
   CHECK(std::string(huge.status().message()).find("station 1 has 2147483647 charge points") != std::string::npos);
-  CHECK(load_with(0, 50).status().code() == absl::StatusCode::kDataLoss);
+  CHECK(load_with(kMaxStationPoints + 1, 50).status().code() == absl::StatusCode::kDataLoss);
   CHECK(load_with(2, 1e9f).status().code() == absl::StatusCode::kDataLoss);
   std::filesystem::remove(path);
 }

@@ -27,7 +27,8 @@ wait_port() { for _ in $(seq 100); do [[ -s $1 ]] && return 0; sleep 0.1; done; 
 pids+=($!)
 wait_port "$work/csdb.port" || { echo "FAIL csdb-server did not start"; cat "$work/csdb.log"; exit 1; }
 csdb=127.0.0.1:$(cat "$work/csdb.port")
-"$router_server" --listen 127.0.0.1:0 --dataset "$work/de.evr" --csdb "$csdb" --threads 2 \
+# 127.0.0.1:1 is allowed but closed (the CSDB-down checks); 127.0.0.1:2 is not allowed.
+"$router_server" --listen 127.0.0.1:0 --dataset "$work/de.evr" --csdb "$csdb" --csdb-allow 127.0.0.1:1 --threads 2 \
   --port-file "$work/router.port" --log-level warn 2>"$work/router.log" &
 router_pid=$!
 pids+=($router_pid)
@@ -79,6 +80,8 @@ check "CSDB down exits 1" 1 "UNAVAILABLE" -- "${q[@]}" plan --from 53.55,9.99 --
   --csdb 127.0.0.1:1
 check "CSDB down with fallback" 0 "waits are zero" -- "${q[@]}" plan --from 53.55,9.99 --to 48.14,11.58 \
   --battery 40 --csdb 127.0.0.1:1 --waits-fallback
+check "a CSDB not allowed exits 1" 1 "PERMISSION_DENIED" -- "${q[@]}" plan --from 53.55,9.99 --to 48.14,11.58 \
+  --battery 40 --csdb 127.0.0.1:2 --waits-fallback
 check "deadline exits 1" 1 "DEADLINE_EXCEEDED" -- "${q[@]}" --deadline-ms 1 plan --from 53.55,9.99 \
   --to 48.14,11.58 --battery 20 --strategy economic --csdb "$csdb"
 check "no router exits 1" 1 "UNAVAILABLE" -- "$query" --router 127.0.0.1:1 --deadline-ms 2000 info

@@ -69,8 +69,8 @@ std::string CheckStationLimits(const RoadNetworkView& n) {
   uint64_t total_points = 0;
   for (size_t s = 0; s < stations; ++s) {
     if (n.station_node[s] >= n.node_coord.size()) return absl::StrCat("station ", s, " on missing node");
-    if (n.station_points[s] < 1 || n.station_points[s] > kMaxStationPoints) {
-      return absl::StrCat("station ", s, " has ", n.station_points[s], " charge points (1..", kMaxStationPoints,
+    if (n.station_points[s] > kMaxStationPoints) {
+      return absl::StrCat("station ", s, " has ", n.station_points[s], " charge points (at most ", kMaxStationPoints,
                           " are supported)");
     }
     const double kw = static_cast<double>(n.station_max_kw[s]);

@@ -114,7 +114,7 @@ RoadNetworkView View(const RoadNetwork& network);
 // register has 167 points and its fastest charger 350 kW; the megawatt charging standard tops out
 // at 3.75 MW.
 inline constexpr uint32_t kMaxStations = 1'000'000;
-inline constexpr uint32_t kMaxStationPoints = 1'000;
+inline constexpr uint32_t kMaxStationPoints = 1'000;  // importers give at least 1; a data set may hold 0
 inline constexpr uint64_t kMaxTotalStationPoints = 5'000'000;
 inline constexpr double kMaxStationKw = 4'000;
 

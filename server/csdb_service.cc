@@ -28,6 +28,11 @@ absl::StatusOr<TimeMs> ParseTime(double seconds, absl::string_view what) {
   return t;
 }
 
+absl::Status CheckVehicleAndTrip(absl::string_view vehicle, absl::string_view trip) {
+  if (absl::Status s = CheckLength(vehicle, "vehicle", kMaxIdBytes); !s.ok()) return s;
+  return CheckLength(trip, "trip", kMaxIdBytes);
+}
+
 absl::StatusOr<std::optional<TimeMs>> ParseNow(bool has_now, double now) {
   if (!has_now) return std::optional<TimeMs>();
   absl::StatusOr<TimeMs> t = ParseTime(now, "now");
@@ -96,28 +101,19 @@ absl::StatusOr<std::string> ParseScenarioName(absl::string_view name) {
   return std::string(id);
 }
 
-namespace {
-
-absl::Status CheckVehicleAndTrip(absl::string_view vehicle, absl::string_view trip) {
-  if (absl::Status s = CheckLength(vehicle, "vehicle", kMaxIdBytes); !s.ok()) return s;
-  return CheckLength(trip, "trip", kMaxIdBytes);
-}
-
-}  // namespace
-
 CsdbService::CsdbService(csdb::Database* db, Options options) : db_(db), options_(std::move(options)) {}
 
 CsdbService::~CsdbService() { Shutdown(); }
 
-grpc::Status CsdbService::Admit(grpc::CallbackServerContext* ctx, bool write) const {
+grpc::Status CsdbService::Admit(grpc::CallbackServerContext* ctx, bool needs_token) const {
   if (ctx->deadline() < std::chrono::system_clock::now()) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline passed before the call was handled");
   }
-  if (write && !options_.token.empty()) {
+  if (needs_token && !options_.token.empty()) {
     const auto& md = ctx->client_metadata();
     auto it = md.find("authorization");
     if (it == md.end()) {
-      return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "write methods need 'authorization: Bearer <token>'");
+      return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "this method needs 'authorization: Bearer <token>'");
     }
     const absl::string_view value(it->second.data(), it->second.size());
     if (!ConstantTimeEquals(value, absl::StrCat("Bearer ", options_.token))) {

@@ -74,8 +74,8 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
   class WatchReactor;
   friend class WatchReactor;
 
-  // Checks deadline and, for writes, the bearer token.
-  grpc::Status Admit(grpc::CallbackServerContext* ctx, bool write) const;
+  // Checks the deadline and, when `needs_token` (writes, protected vehicle reads), the bearer token.
+  grpc::Status Admit(grpc::CallbackServerContext* ctx, bool needs_token) const;
   // Finishes `reactor` once `written` is durable.
   void FinishWhenDurable(grpc::ServerUnaryReactor* reactor, const absl::StatusOr<csdb::Written>& written);
   void Forget(WatchReactor* reactor);

@@ -95,6 +95,17 @@ TEST_CASE("CSDB limits: every documented batch and window limit holds at its edg
   CHECK(f.stub->ReportStatus(Server::Ctx().get(), report, &reported).ok());
   *report.add_charge_points() = report.charge_points(0);
   CheckRejected(f.stub->ReportStatus(Server::Ctx().get(), report, &reported), "at most 10000");
+  // The core holds the limit too, for callers other than the service.
+  const std::vector<csdb::PointUpdate> updates(10'001, {0, csdb::PointStatus::kAvailable, std::nullopt});
+  CHECK(f.db.ReportStatus("default", 0, updates, std::nullopt).status().code() == absl::StatusCode::kInvalidArgument);
+  csdbpb::ReportStatusRequest late;  // expected end times: 7 days after now at most
+  late.set_station("stations/0");
+  late.set_now(kNow);
+  late.add_charge_points()->set_status("CHARGING");
+  late.mutable_charge_points(0)->set_expected_end_time(kNow + 7 * 86400 + 1);
+  CheckRejected(f.stub->ReportStatus(Server::Ctx().get(), late, &reported), "expected end");
+  late.mutable_charge_points(0)->set_expected_end_time(kNow + 7 * 86400);
+  CHECK(f.stub->ReportStatus(Server::Ctx().get(), late, &reported).ok());
 
   csdbpb::EstimateWaitsRequest waits;
   waits.set_now(kNow);

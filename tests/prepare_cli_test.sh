@@ -17,6 +17,14 @@ check "left out" 0 "stations left out: 1" -- "$prepare" --verify "$work/t.evr"
 check "verify nodes" 0 "^nodes: 4$" -- "$prepare" --verify "$work/t.evr"
 check "bad station row reported" 0 "line 4" -- "$prepare" --roads "$work/triangle.graphml" \
   --stations "$work/stations.csv" --out "$work/t2.evr" --no-progress
+# Issue #20 item 3: 2^31 - 1 points at one station went into the data set (exit 0).
+printf 'id,name,lat,lon,points,kw\nnear,Near,49.001,8.05,2147483647,150\nhot,Hot,49.002,8.05,2,5000\nok,Ok,49.003,8.05,1000,4000\n' \
+  >"$work/huge.csv"
+check "station points beyond the limit reported" 0 "line 2: points '2147483647' is not an integer in 1..1000" -- \
+  "$prepare" --roads "$work/triangle.graphml" --stations "$work/huge.csv" --out "$work/huge.evr" --no-progress
+check "station power beyond the limit reported" 0 "line 3: kw '5000' is not in \(0, 4000\]" -- \
+  "$prepare" --roads "$work/triangle.graphml" --stations "$work/huge.csv" --out "$work/huge.evr" --no-progress
+check "only the station within the limits is kept" 0 "stations read: 1$" -- "$prepare" --verify "$work/huge.evr"
 check "missing roads file" 1 "nope.osm.pbf" -- "$prepare" --roads "$work/nope.osm.pbf" --out "$work/x.evr"
 check "unknown road format" 1 "unknown road file format" -- "$prepare" --roads "$work/stations.csv" --out "$work/x.evr"
 printf 'class living_street\n' >"$work/only-living.profile"

@@ -21,6 +21,9 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
  public:
   struct Options {
     std::string token;  // non-empty: write methods need "authorization: Bearer <token>"
+    // With a token: ListVehicleStops and Watch need it too, since they show where a vehicle
+    // will be (a vehicle's stops are personal data; the station-level reads stay open).
+    bool protect_vehicle_reads = false;
   };
   CsdbService(csdb::Database* db, Options options);
   ~CsdbService() override;
@@ -71,8 +74,8 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
   class WatchReactor;
   friend class WatchReactor;
 
-  // Checks deadline and, for writes, the bearer token.
-  grpc::Status Admit(grpc::CallbackServerContext* ctx, bool write) const;
+  // Checks the deadline and, when `needs_token` (writes, protected vehicle reads), the bearer token.
+  grpc::Status Admit(grpc::CallbackServerContext* ctx, bool needs_token) const;
   // Finishes `reactor` once `written` is durable.
   void FinishWhenDurable(grpc::ServerUnaryReactor* reactor, const absl::StatusOr<csdb::Written>& written);
   void Forget(WatchReactor* reactor);

@@ -7,6 +7,17 @@ target_include_directories(evr_server_main PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evr_server_main PUBLIC evr_flags PRIVATE spdlog::spdlog fmt::fmt absl::strings Threads::Threads)
 evr_set_warnings(evr_server_main)
 
+# HTTP/JSON beside gRPC and Prometheus metrics (issue #17): Debian's cpp-httplib (a shared library
+# with its build's feature macros, hence pkg-config) and prometheus-cpp's core.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(prometheus-cpp CONFIG REQUIRED)
+add_library(evr_http_server STATIC http_server.cc metrics.cc)
+target_include_directories(evr_http_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evr_http_server PUBLIC evr_proto gRPC::grpc++ prometheus-cpp::core absl::status absl::statusor
+                      PRIVATE PkgConfig::CPP_HTTPLIB spdlog::spdlog fmt::fmt absl::strings)
+evr_set_warnings(evr_http_server)
+
 # --- CSDB ---------------------------------------------------------------------------------------
 if(TARGET evr_csdb)
   add_library(evr_csdb_service STATIC csdb_service.cc csdb_server.cc csdb_stations.cc)
@@ -14,8 +25,12 @@ if(TARGET evr_csdb)
   target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_storage evr_import gRPC::grpc++ gRPC::grpc++_reflection)
   evr_set_warnings(evr_csdb_service)
 
+  add_library(evr_csdb_http STATIC csdb_http.cc)
+  target_link_libraries(evr_csdb_http PUBLIC evr_csdb_service evr_http_server)
+  evr_set_warnings(evr_csdb_http)
+
   add_executable(csdb-server csdb_main.cc)
-  target_link_libraries(csdb-server PRIVATE evr_csdb_service evr_server_main spdlog::spdlog fmt::fmt)
+  target_link_libraries(csdb-server PRIVATE evr_csdb_service evr_csdb_http evr_server_main spdlog::spdlog fmt::fmt)
   evr_set_warnings(csdb-server)
 
   add_executable(csdb-call csdb_call_main.cc)

@@ -26,6 +26,13 @@ class CsdbServer {
   ~CsdbServer();
 
   int port() const { return port_; }
+  // A channel to the services without a socket (the HTTP routes' way in), without the default
+  // 4 MB limit on answers: a plan's geometry across a country may be larger.
+  std::shared_ptr<grpc::Channel> InProcessChannel() {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(-1);
+    return server_->InProcessChannel(args);
+  }
   // Health NOT_SERVING, Watch streams ended, in-flight calls drained until `drain` has passed.
   void Shutdown(std::chrono::milliseconds drain);
 

@@ -9,6 +9,12 @@ target_link_libraries(evr_router_service PUBLIC evr_planner evr_storage evr_expo
                       Threads::Threads)
 evr_set_warnings(evr_router_service)
 
+# The router's HTTP routes and map page; the page's files are found in the source tree by default.
+add_library(evr_router_http STATIC ${CMAKE_CURRENT_LIST_DIR}/router_http.cc)
+target_link_libraries(evr_router_http PUBLIC evr_router_service evr_http_server PRIVATE absl::strings)
+target_compile_definitions(evr_router_http PRIVATE EVR_DEFAULT_WEB_DIR="${CMAKE_CURRENT_LIST_DIR}/web")
+evr_set_warnings(evr_router_http)
+
 add_executable(router-server ${CMAKE_CURRENT_LIST_DIR}/router_main.cc)
-target_link_libraries(router-server PRIVATE evr_router_service evr_server_main spdlog::spdlog fmt::fmt)
+target_link_libraries(router-server PRIVATE evr_router_service evr_router_http evr_server_main spdlog::spdlog fmt::fmt)
 evr_set_warnings(router-server)

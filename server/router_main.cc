@@ -5,8 +5,11 @@
 #include <optional>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "router/tools/absl_fmt.h"
 #include "router/tools/flags.h"
+#include "server/http_server.h"
+#include "server/router_http.h"
 #include "server/router_server.h"
 #include "server/server_main.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
@@ -18,17 +21,38 @@ namespace {
 constexpr char kUsage[] = R"(usage:
   router-server --dataset FILE [--listen ADDR] [--csdb ADDR] [--threads N] [--drain-s S]
                 [--port-file FILE] [--log-level debug|info|warn|error]
+                [--http-listen ADDR [--http-port-file FILE] [--web-dir DIR] [--leaflet-dir DIR]]
 
 --listen defaults to 127.0.0.1:50051; 127.0.0.1:0 picks a free port (--port-file writes it
 there once serving). --csdb is the CSDB plans ask for waits unless a request names another.
 --threads is the number of searches run at once (default: one per core); more calls queue.
 SIGTERM/SIGINT: health NOT_SERVING, in-flight calls drain for up to --drain-s (default 5) s.
+--http-listen also serves the API as HTTP/JSON (POST /v1/plan, POST /v1/pareto, GET /v1/dataset),
+Prometheus metrics (GET /metrics) and the map page (GET /), off by default.
 )";
 
 struct Options {
   server::RouterServerOptions server;
   server::ServerMainOptions main;
+  server::RouterHttpOptions http{server::DefaultWebDir(), server::kDefaultLeafletDir};
 };
+
+// The HTTP port beside gRPC, serving once this returns; null (and ok) without --http-listen.
+absl::StatusOr<std::unique_ptr<server::HttpServer>> StartHttp(const Options& options, server::RouterServer& router) {
+  if (options.main.http_listen.empty()) return nullptr;
+  absl::StatusOr<std::unique_ptr<server::HttpServer>> http =
+      server::HttpServer::Bind({options.main.http_listen, 4 << 20, "router"});
+  if (!http.ok()) return http.status();
+  if (absl::Status s =
+          server::AddRouterRoutes(**http, router.InProcessChannel(), router.data(), router.service(), options.http);
+      !s.ok()) {
+    return s;
+  }
+  (*http)->Start();
+  spdlog::info("HTTP on {} (port {}): {}", options.main.http_listen, (*http)->port(), (*http)->RouteList());
+  if (!options.main.http_port_file.empty()) server::WritePortFile(options.main.http_port_file, (*http)->port());
+  return http;
+}
 
 int Run(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("router");
@@ -43,6 +67,10 @@ int Run(int argc, char** argv) {
     }
     return absl::OkStatus();
   });
+  flags.String("--web-dir", "DIR", &options.http.web_dir,
+               absl::StrCat("the map page's files (default ", options.http.web_dir, ")"));
+  flags.String("--leaflet-dir", "DIR", &options.http.leaflet_dir,
+               absl::StrCat("Leaflet's files (default ", options.http.leaflet_dir, ", Debian's libjs-leaflet)"));
   server::AddServerFlags(flags, &options.server.listen, &options.main);
   if (std::optional<int> rc = flags.Parse(argc, argv)) return *rc;
   if (options.server.dataset.empty()) return flags.UsageError("--dataset FILE is required");
@@ -62,8 +90,16 @@ int Run(int argc, char** argv) {
   spdlog::info("router-server {} listening on {} (port {}), {} search threads, CSDB {}", ProgramVersion(),
                options.server.listen, (*server)->port(), (*server)->service().threads(),
                options.server.csdb.empty() ? std::string("none (requests must name one)") : options.server.csdb);
-  server::ServeUntilSignal(options.main, signals, (*server)->port(),
-                           [&](std::chrono::milliseconds drain) { (*server)->Shutdown(drain); });
+  absl::StatusOr<std::unique_ptr<server::HttpServer>> http = StartHttp(options, **server);
+  if (!http.ok()) {
+    spdlog::error("{}", http.status().message());
+    return 1;
+  }
+  server::ServeUntilSignal(options.main, signals, (*server)->port(), [&](std::chrono::milliseconds drain) {
+    // HTTP first: its calls go through gRPC, which must still serve them while they drain.
+    if (*http) (*http)->Stop();
+    (*server)->Shutdown(drain);
+  });
   spdlog::info("stopped cleanly");
   return 0;
 }

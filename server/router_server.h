@@ -29,6 +29,13 @@ class RouterServer {
   ~RouterServer();
 
   int port() const { return port_; }
+  // A channel to the services without a socket (the HTTP routes' way in), without the default
+  // 4 MB limit on answers: a plan's geometry across a country may be larger.
+  std::shared_ptr<grpc::Channel> InProcessChannel() {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(-1);
+    return server_->InProcessChannel(args);
+  }
   RouterService& service() { return *service_; }
   const RoutingData& data() const { return data_; }
   const DataSet& dataset() const { return *dataset_; }

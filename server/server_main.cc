@@ -9,9 +9,7 @@
 #include "spdlog/spdlog.h"
 
 namespace evr::server {
-namespace {
 
-// Written to a temporary name and renamed, so a reader never sees a partial number.
 void WritePortFile(const std::string& path, int port) {
   const std::string tmp = path + ".tmp";
   if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
@@ -19,11 +17,9 @@ void WritePortFile(const std::string& path, int port) {
     std::fclose(f);
     std::rename(tmp.c_str(), path.c_str());
   } else {
-    spdlog::warn("cannot write --port-file '{}'", path);
+    spdlog::warn("cannot write the port file '{}'", path);
   }
 }
-
-}  // namespace
 
 void AddServerFlags(Flags& flags, std::string* listen, ServerMainOptions* options) {
   flags.String("--listen", "ADDR", listen, absl::StrCat("host:port to serve on (default ", *listen, ")"));
@@ -38,6 +34,9 @@ void AddServerFlags(Flags& flags, std::string* listen, ServerMainOptions* option
                 return absl::OkStatus();
               });
   flags.String("--port-file", "FILE", &options->port_file, "write the port here once serving");
+  flags.String("--http-listen", "ADDR", &options->http_listen,
+               "also serve HTTP/JSON and /metrics on host:port (default: off)");
+  flags.String("--http-port-file", "FILE", &options->http_port_file, "write the HTTP port here once serving");
   flags.Value("--log-level", "LEVEL", "debug, info, warn or error (default info)", [options](const std::string& v) {
     if (spdlog::level::from_str(v) == spdlog::level::off && v != "off") {
       return absl::InvalidArgumentError(absl::StrCat("unknown log level '", v, "'"));

@@ -17,10 +17,17 @@ struct ServerMainOptions {
   double drain_s = 5;
   std::string port_file;
   std::string log_level = "info";
+  // HTTP/JSON beside gRPC: off unless --http-listen names an address.
+  std::string http_listen;
+  std::string http_port_file;
 };
 
-// Adds --listen (into *listen, whose value is the default), --drain-s, --port-file and --log-level.
+// Adds --listen (into *listen, whose value is the default), --drain-s, --port-file, --log-level,
+// --http-listen and --http-port-file.
 void AddServerFlags(Flags& flags, std::string* listen, ServerMainOptions* options);
+
+// Writes `port` to `path` (a temporary name renamed, so a reader never sees a partial number).
+void WritePortFile(const std::string& path, int port);
 
 // Blocks SIGINT and SIGTERM in the calling thread and every thread it starts afterwards, so that
 // only ServeUntilSignal sees them (OSRM's way). Call it before any thread starts.

@@ -13,7 +13,7 @@ add_test(NAME check_includes_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_inc
 add_test(NAME evr_prepare_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/prepare_cli_test.sh $<TARGET_FILE:evr-prepare>)
 
 # Per-area test binaries and script tests join here (one include file per area).
-foreach(area datasets csdb server_router client_fleet client_experiments export health_probe)
+foreach(area datasets csdb server_router client_fleet client_experiments export health_probe http)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()
 

@@ -1,0 +1,350 @@
+openapi: 3.0.3
+info:
+  title: evroute HTTP/JSON API
+  version: 0.1.0
+  description: |
+    router-server and csdb-server serve their gRPC API (proto/router.proto, proto/csdb.proto) also
+    as HTTP/JSON when started with `--http-listen HOST:PORT` (off by default). Request and response
+    bodies are the proto messages in protobuf's JSON mapping: fields by their proto names
+    (`battery_kwh`; the lowerCamel JSON names are accepted too), enums by name
+    (`STRATEGY_ADAPTIVE`), 64-bit integers as strings, fields at their default value left out.
+    Unknown fields are an error. Every call is the gRPC method behind it, called in process.
+
+    Each operation's `x-evr-server` names the server that serves it (`router` or `csdb`).
+
+    Errors are `{"code": "NOT_FOUND", "message": "..."}` with the gRPC status code's name; HTTP
+    statuses: INVALID_ARGUMENT 400, UNAUTHENTICATED 401, NOT_FOUND 404, ALREADY_EXISTS 409,
+    FAILED_PRECONDITION 422 (e.g. an unreachable destination), RESOURCE_EXHAUSTED 429,
+    UNAVAILABLE 503, DEADLINE_EXCEEDED 504, others 500. A body that is not JSON of the request
+    message is 400, a body over the server's limit (router 4 MiB, CSDB 16 MiB) 413, a content type
+    other than application/json 415 (curl's default application/x-www-form-urlencoded is read as
+    JSON too, so that `curl -d '{...}'` works). Every HTTP call has a 60 s deadline.
+
+    CSDB write methods need `Authorization: Bearer TOKEN` when csdb-server runs with `--token`,
+    exactly as over gRPC.
+servers:
+  - url: http://127.0.0.1:8080
+    description: router-server --http-listen 127.0.0.1:8080
+  - url: http://127.0.0.1:8081
+    description: csdb-server --http-listen 127.0.0.1:8081
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+  schemas:
+    Error:
+      type: object
+      required: [code, message]
+      properties:
+        code: {type: string, example: INVALID_ARGUMENT}
+        message: {type: string}
+    LatLng:
+      type: object
+      properties:
+        lat: {type: number}
+        lng: {type: number}
+    Waypoint:
+      type: object
+      description: exactly one of location, station ("stations/{id}") or node
+      properties:
+        location: {$ref: '#/components/schemas/LatLng'}
+        station: {type: string, example: stations/12}
+        node: {type: integer}
+    PlanChargingRouteRequest:
+      type: object
+      description: evr.router.v1.PlanChargingRouteRequest
+      required: [origin, destination, vehicle]
+      properties:
+        origin: {$ref: '#/components/schemas/Waypoint'}
+        destination: {$ref: '#/components/schemas/Waypoint'}
+        departure_time: {type: number, description: 'epoch seconds; 0: now'}
+        vehicle:
+          type: object
+          properties:
+            preset: {type: string}
+            battery_kwh: {type: number}
+            initial_soc: {type: number}
+            reserve_soc: {type: number}
+            end_soc: {type: number}
+            max_charge_kw: {type: number}
+        strategy:
+          type: string
+          enum: [STRATEGY_UNSPECIFIED, STRATEGY_ADAPTIVE, STRATEGY_MIN_CHARGE, STRATEGY_CHARGE_80,
+                 STRATEGY_FULL_CHARGE, STRATEGY_FASTEST, STRATEGY_ECONOMIC]
+        station_filter: {type: object}
+        csdb: {type: object, description: evr.router.v1.CsdbOptions}
+        geometry:
+          type: object
+          properties:
+            polyline: {type: boolean}
+            geojson: {type: boolean}
+            nodes: {type: boolean}
+        max_snap_distance_m: {type: number}
+    PlanChargingRouteResponse:
+      type: object
+      description: evr.router.v1.PlanChargingRouteResponse (legs, stops, totals, stats)
+    ComputeParetoRoutesRequest:
+      type: object
+      description: evr.router.v1.ComputeParetoRoutesRequest
+    ComputeParetoRoutesResponse:
+      type: object
+      description: evr.router.v1.ComputeParetoRoutesResponse
+    DatasetInfo:
+      type: object
+      description: evr.router.v1.DatasetInfo
+    Message:
+      type: object
+      description: the evr.csdb.v1 message the operation names
+  responses:
+    Error:
+      description: an error (see the description above for the statuses)
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Error'}
+    Ok:
+      description: the method's response message
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Message'}
+  parameters:
+    Scenario:
+      name: scenario
+      in: query
+      schema: {type: string, example: scenarios/default}
+  requestBodies:
+    Message:
+      required: false
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Message'}
+paths:
+  /:
+    get:
+      x-evr-server: router
+      summary: The map page (Leaflet, the data set's own roads, stations and plans)
+      responses:
+        '200': {description: HTML, content: {text/html: {}}}
+  /web/{file}:
+    get:
+      x-evr-server: router
+      summary: The map page's scripts and styles (router-server --web-dir)
+      parameters:
+        - {name: file, in: path, required: true, schema: {type: string}, example: map.js}
+      responses:
+        '200': {description: the file}
+        '404': {$ref: '#/components/responses/Error'}
+  /leaflet/{file}:
+    get:
+      x-evr-server: router
+      summary: Leaflet from Debian's libjs-leaflet (router-server --leaflet-dir)
+      parameters:
+        - {name: file, in: path, required: true, schema: {type: string}, example: leaflet.js}
+      responses:
+        '200': {description: the file}
+        '404': {$ref: '#/components/responses/Error'}
+  /metrics:
+    get:
+      x-evr-server: [router, csdb]
+      summary: Prometheus metrics (text exposition format 0.0.4); docs/metrics.md lists them
+      responses:
+        '200': {description: metrics, content: {text/plain: {}}}
+  /v1/plan:
+    post:
+      x-evr-server: router
+      summary: Router.PlanChargingRoute
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/PlanChargingRouteRequest'}
+            example:
+              origin: {location: {lat: 49.41, lng: 8.69}}
+              destination: {location: {lat: 49.38, lng: 8.66}}
+              vehicle: {battery_kwh: 40}
+              strategy: STRATEGY_ADAPTIVE
+      responses:
+        '200':
+          description: the plan
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/PlanChargingRouteResponse'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/pareto:
+    post:
+      x-evr-server: router
+      summary: Router.ComputeParetoRoutes
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/ComputeParetoRoutesRequest'}
+      responses:
+        '200':
+          description: the Pareto-optimal routes
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ComputeParetoRoutesResponse'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/dataset:
+    get:
+      x-evr-server: router
+      summary: Router.GetDatasetInfo
+      parameters:
+        - {name: include_stations, in: query, schema: {type: boolean}}
+      responses:
+        '200':
+          description: the data set
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/DatasetInfo'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/network:
+    get:
+      x-evr-server: router
+      summary: The data set's roads simplified for a map zoom (the map page's base layer)
+      description: |
+        Node-to-node segments whose ends lie in different cells of a grid about three pixels wide
+        at `zoom`, one per pair of cells: `{"zoom": 12, "cell_deg": 0.0003, "lines": [lat, lng,
+        lat, lng, ...]}`.
+      parameters:
+        - {name: zoom, in: query, schema: {type: integer, minimum: 0, maximum: 18, default: 12}}
+      responses:
+        '200': {description: the segments, content: {application/json: {}}}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/waits:
+    post:
+      x-evr-server: csdb
+      summary: Csdb.EstimateWaits
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/wait-profiles:
+    post:
+      x-evr-server: csdb
+      summary: Csdb.EstimateWaitProfiles
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/stations:
+    get:
+      x-evr-server: csdb
+      summary: Csdb.ListStations
+      parameters:
+        - {name: page_size, in: query, schema: {type: integer}}
+        - {name: page_token, in: query, schema: {type: string}}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/stations/{id}:
+    get:
+      x-evr-server: csdb
+      summary: Csdb.GetStation (live charge point state and hourly utilization)
+      parameters:
+        - {name: id, in: path, required: true, schema: {type: integer}, example: 0}
+        - {$ref: '#/components/parameters/Scenario'}
+        - {name: now, in: query, schema: {type: number}}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/scenarios:
+    get:
+      x-evr-server: csdb
+      summary: Csdb.ListScenarios
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+    post:
+      x-evr-server: csdb
+      summary: Csdb.CreateScenario (write)
+      security: [{bearer: []}]
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/scenarios/{name}:
+    get:
+      x-evr-server: csdb
+      summary: Csdb.GetScenario
+      parameters:
+        - {name: name, in: path, required: true, schema: {type: string}, example: default}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+    delete:
+      x-evr-server: csdb
+      summary: Csdb.DeleteScenario (write)
+      security: [{bearer: []}]
+      parameters:
+        - {name: name, in: path, required: true, schema: {type: string}, example: default}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/scenarios/{name}:reset:
+    post:
+      x-evr-server: csdb
+      summary: Csdb.ResetScenario (write; the body may set keep_statistics)
+      security: [{bearer: []}]
+      parameters:
+        - {name: name, in: path, required: true, schema: {type: string}, example: default}
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/stops:announce:
+    post:
+      x-evr-server: csdb
+      summary: Csdb.AnnounceStops (write)
+      security: [{bearer: []}]
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/stops:cancel:
+    post:
+      x-evr-server: csdb
+      summary: Csdb.CancelStops (write)
+      security: [{bearer: []}]
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/vehicles/{vehicle}/stops:
+    get:
+      x-evr-server: csdb
+      summary: Csdb.ListVehicleStops
+      parameters:
+        - {name: vehicle, in: path, required: true, schema: {type: string}, example: car-1}
+        - {$ref: '#/components/parameters/Scenario'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/status:
+    post:
+      x-evr-server: csdb
+      summary: Csdb.ReportStatus (write)
+      security: [{bearer: []}]
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/statistics:
+    get:
+      x-evr-server: csdb
+      summary: Csdb.ExportStatistics
+      parameters:
+        - {$ref: '#/components/parameters/Scenario'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/statistics:import:
+    post:
+      x-evr-server: csdb
+      summary: Csdb.ImportStatistics (write)
+      security: [{bearer: []}]
+      requestBody: {$ref: '#/components/requestBodies/Message'}
+      responses:
+        '200': {$ref: '#/components/responses/Ok'}
+        default: {$ref: '#/components/responses/Error'}

@@ -1,0 +1,39 @@
+#ifndef EVROUTE_SERVER_CSDB_HTTP_H_
+#define EVROUTE_SERVER_CSDB_HTTP_H_
+
+// The CSDB's HTTP/JSON routes (issue #17), each one Csdb method called through the gRPC server's
+// in-process channel (the reason is in router_http.h): the service's bearer-token check, deadline
+// and durable-write acknowledgement apply to HTTP calls unchanged. The Authorization header is
+// passed on as the gRPC metadata of the same name.
+//
+//   POST   /v1/waits                         EstimateWaits
+//   POST   /v1/wait-profiles                 EstimateWaitProfiles
+//   GET    /v1/stations                      ListStations (?page_size, ?page_token)
+//   GET    /v1/stations/{id}                 GetStation (?scenario, ?now)
+//   GET    /v1/scenarios                     ListScenarios
+//   POST   /v1/scenarios                     CreateScenario                 (write)
+//   GET    /v1/scenarios/{name}              GetScenario
+//   POST   /v1/scenarios/{name}:reset        ResetScenario                  (write)
+//   DELETE /v1/scenarios/{name}              DeleteScenario                 (write)
+//   POST   /v1/stops:announce                AnnounceStops                  (write)
+//   POST   /v1/stops:cancel                  CancelStops                    (write)
+//   GET    /v1/vehicles/{vehicle}/stops      ListVehicleStops (?scenario)
+//   POST   /v1/status                        ReportStatus                   (write)
+//   POST   /v1/statistics:import             ImportStatistics               (write)
+//   GET    /v1/statistics                    ExportStatistics (?scenario)
+//   GET    /metrics                          Prometheus metrics
+#include <memory>
+
+#include <grpcpp/grpcpp.h>
+
+#include "csdb/database.h"
+#include "server/http_server.h"
+
+namespace evr::server {
+
+// `db` (read for the stations and scenarios gauges) must outlive `http`.
+void AddCsdbRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel, const csdb::Database& db);
+
+}  // namespace evr::server
+
+#endif  // EVROUTE_SERVER_CSDB_HTTP_H_

@@ -1,0 +1,306 @@
+#include "server/http_server.h"
+
+#include <filesystem>
+#include <utility>
+
+#include <google/protobuf/util/json_util.h>
+#include <httplib.h>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
+#include "absl/strings/string_view.h"
+#include "spdlog/spdlog.h"
+
+namespace evr::server {
+namespace {
+
+// The gRPC code's canonical name ("NOT_FOUND"), as the JSON error body's "code".
+const char* CodeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK:
+      return "OK";
+    case grpc::StatusCode::CANCELLED:
+      return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN:
+      return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND:
+      return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return "PERMISSION_DENIED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED:
+      return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL:
+      return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE:
+      return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS:
+      return "DATA_LOSS";
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return "UNAUTHENTICATED";
+    default:
+      return "UNKNOWN";
+  }
+}
+
+// JSON string escaping for error messages (which quote user input).
+std::string JsonString(absl::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += absl::StrCat("\\u00", absl::Hex(static_cast<unsigned char>(c), absl::kZeroPad2));
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+// "/v1/stations/{id}" -> "/v1/stations/([^/]+)", which httplib matches against the whole path.
+std::string PathRegex(const std::string& path) {
+  std::string out;
+  bool in_param = false;
+  for (const char c : path) {
+    if (c == '{') {
+      in_param = true;
+      out += "([^/]+)";
+    } else if (c == '}') {
+      in_param = false;
+    } else if (!in_param) {
+      if (c == '.' || c == '+' || c == '(' || c == ')') out += '\\';
+      out += c;
+    }
+  }
+  return out;
+}
+
+// JSON bodies only. curl's -d sends application/x-www-form-urlencoded unless told otherwise; the
+// body is parsed as JSON all the same, so that `curl -d '{...}'` works as the README shows.
+bool JsonContentType(const std::string& content_type) {
+  const std::string type = absl::AsciiStrToLower(content_type.substr(0, content_type.find(';')));
+  const absl::string_view t = absl::StripAsciiWhitespace(type);
+  return t.empty() || t == "application/json" || t == "application/x-www-form-urlencoded" || absl::EndsWith(t, "+json");
+}
+
+bool SplitHostPort(const std::string& listen, std::string* host, int* port) {
+  const size_t colon = listen.rfind(':');
+  if (colon == std::string::npos || !absl::SimpleAtoi(listen.substr(colon + 1), port) || *port < 0 || *port > 65535) {
+    return false;
+  }
+  *host = listen.substr(0, colon);
+  if (host->size() >= 2 && host->front() == '[' && host->back() == ']') *host = host->substr(1, host->size() - 2);
+  return !host->empty();
+}
+
+}  // namespace
+
+int HttpStatusOf(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK:
+      return 200;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return 400;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return 401;
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return 403;
+    case grpc::StatusCode::NOT_FOUND:
+      return 404;
+    case grpc::StatusCode::ALREADY_EXISTS:
+    case grpc::StatusCode::ABORTED:
+      return 409;
+    // An unreachable destination: the request was understood but cannot be served as it is.
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return 422;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return 429;
+    case grpc::StatusCode::CANCELLED:
+      return 499;
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return 501;
+    case grpc::StatusCode::UNAVAILABLE:
+      return 503;
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return 504;
+    default:
+      return 500;
+  }
+}
+
+HttpResponse ErrorResponse(int http_status, const std::string& code, const std::string& message) {
+  HttpResponse r;
+  r.status = http_status;
+  r.body = absl::StrCat("{\"code\": ", JsonString(code), ", \"message\": ", JsonString(message), "}");
+  return r;
+}
+
+HttpResponse ErrorResponse(const grpc::Status& status) {
+  return ErrorResponse(HttpStatusOf(status.error_code()), CodeName(status.error_code()), status.error_message());
+}
+
+HttpResponse JsonResponse(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  HttpResponse r;
+  if (auto s = google::protobuf::util::MessageToJsonString(message, &r.body, options); !s.ok()) {
+    return ErrorResponse(500, "INTERNAL", absl::StrCat("cannot write the answer as JSON: ", s.message().ToString()));
+  }
+  return r;
+}
+
+absl::Status ParseJsonBody(const std::string& body, google::protobuf::Message* message) {
+  // An empty body is the empty message, as for a gRPC call with every field unset.
+  if (absl::StripAsciiWhitespace(body).empty()) return absl::OkStatus();
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;  // a misspelt field is an error, not silently unset
+  if (auto s = google::protobuf::util::JsonStringToMessage(body, message, options); !s.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the body is not a JSON ", message->GetDescriptor()->name(), ": ", s.message().ToString()));
+  }
+  return absl::OkStatus();
+}
+
+HttpServer::HttpServer(Options options)
+    : options_(std::move(options)), server_(std::make_unique<httplib::Server>()), metrics_(options_.service) {}
+
+HttpServer::~HttpServer() { Stop(); }
+
+absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Bind(Options options) {
+  std::string host;
+  int port = 0;
+  if (!SplitHostPort(options.listen, &host, &port)) {
+    return absl::InvalidArgumentError(absl::StrCat("--http-listen must be HOST:PORT, got '", options.listen, "'"));
+  }
+  std::unique_ptr<HttpServer> s(new HttpServer(std::move(options)));
+  httplib::Server& http = *s->server_;
+  http.set_payload_max_length(s->options_.max_body_bytes);
+  // Short keep-alive: a browser's idle connection must not hold Stop (and SIGTERM) for long.
+  http.set_keep_alive_timeout(2);
+  http.set_error_handler([srv = s.get()](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;  // a route's own error answer
+    const std::string code = res.status == 404   ? "NOT_FOUND"
+                             : res.status == 413 ? "PAYLOAD_TOO_LARGE"
+                             : res.status == 400 ? "INVALID_ARGUMENT"
+                                                 : absl::StrCat("HTTP_", res.status);
+    const std::string message = res.status == 404 ? absl::StrCat("no route for ", req.method, " ", req.path)
+                                : res.status == 413
+                                    ? absl::StrCat("the body is larger than ", srv->options_.max_body_bytes, " bytes")
+                                    : "the request could not be read";
+    const HttpResponse out = ErrorResponse(res.status, code, message);
+    res.set_content(out.body, out.content_type);
+    srv->metrics_.RecordRequest(req.method, "unrouted", res.status, 0);
+  });
+  if (port == 0) {
+    port = http.bind_to_any_port(host);
+  } else if (!http.bind_to_port(host, port)) {
+    port = -1;
+  }
+  if (port <= 0) return absl::UnavailableError(absl::StrCat("cannot listen for HTTP on '", s->options_.listen, "'"));
+  s->port_ = port;
+  return s;
+}
+
+void HttpServer::Handle(const std::string& method, const std::string& path, HttpHandler handler) {
+  routes_.push_back(absl::StrCat(method, " ", path));
+  const bool post = method == "POST";
+  auto wrapped = [this, method, path, post, handler = std::move(handler)](const httplib::Request& r,
+                                                                          httplib::Response& res) {
+    const auto start = std::chrono::steady_clock::now();
+    metrics_.AddInFlight(1);
+    HttpResponse out;
+    if (post && !JsonContentType(r.get_header_value("Content-Type"))) {
+      out = ErrorResponse(
+          415, "UNSUPPORTED_MEDIA_TYPE",
+          absl::StrCat("the body must be application/json, not '", r.get_header_value("Content-Type"), "'"));
+    } else {
+      HttpRequest req;
+      req.method = method;
+      req.body = r.body;
+      req.authorization = r.get_header_value("Authorization");
+      for (size_t i = 1; i < r.matches.size(); ++i) req.path_params.push_back(r.matches[i].str());
+      req.query = [&r](const std::string& key) { return r.get_param_value(key); };
+      out = handler(req);
+    }
+    res.status = out.status;
+    res.set_content(out.body, out.content_type);
+    metrics_.AddInFlight(-1);
+    metrics_.RecordRequest(method, path, out.status,
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  };
+  if (post) {
+    server_->Post(PathRegex(path), wrapped);
+  } else if (method == "DELETE") {
+    server_->Delete(PathRegex(path), wrapped);
+  } else {
+    server_->Get(PathRegex(path), wrapped);
+  }
+}
+
+absl::Status HttpServer::ServeFiles(const std::string& url_prefix, const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec) || !server_->set_mount_point(url_prefix, dir)) {
+    return absl::NotFoundError(absl::StrCat("'", dir, "' is not a directory (for ", url_prefix, ")"));
+  }
+  routes_.push_back(absl::StrCat("GET ", url_prefix, "{file}"));
+  return absl::OkStatus();
+}
+
+void HttpServer::ServeMetrics(std::function<void()> before_scrape) {
+  Handle("GET", "/metrics", [this, before_scrape = std::move(before_scrape)](const HttpRequest&) {
+    if (before_scrape) before_scrape();
+    HttpResponse r;
+    r.body = metrics_.Scrape();
+    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    return r;
+  });
+}
+
+std::string HttpServer::RouteList() const { return absl::StrJoin(routes_, ", "); }
+
+void HttpServer::Start() {
+  thread_ = std::thread([this] {
+    if (!server_->listen_after_bind()) spdlog::error("HTTP server on port {} stopped with an error", port_);
+  });
+  // Calls that arrive before the accept loop runs wait in the socket's backlog: nothing is lost.
+}
+
+void HttpServer::Stop() {
+  if (!thread_.joinable()) return;
+  server_->stop();
+  thread_.join();
+}
+
+}  // namespace evr::server

@@ -1,0 +1,49 @@
+#ifndef EVROUTE_SERVER_METRICS_H_
+#define EVROUTE_SERVER_METRICS_H_
+
+// Prometheus metrics of one server (issue #17), kept with prometheus-cpp's core library
+// (Debian's prometheus-cpp-dev): its registry, families and text serializer are thread-safe and
+// write the exposition format, which is easy to get subtly wrong by hand. Its own HTTP exposer
+// (civetweb) is not used: /metrics is one more route of the server's cpp-httplib port.
+#include <map>
+#include <memory>
+#include <string>
+
+#include <prometheus/counter.h>
+#include <prometheus/family.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+namespace evr::server {
+
+class Metrics {
+ public:
+  // `service` ("router", "csdb") is a label of every HTTP metric.
+  explicit Metrics(std::string service);
+
+  // One finished HTTP call: `path` is the route's pattern ("/v1/stations/{id}"), never the
+  // request's own path, so that the label set stays small.
+  void RecordRequest(const std::string& method, const std::string& path, int status, double seconds);
+  void AddInFlight(double delta) { in_flight_->Increment(delta); }
+
+  // A gauge of the server's own (data set figures, queue lengths); the same name and labels
+  // give the same gauge.
+  prometheus::Gauge& Gauge(const std::string& name, const std::string& help,
+                           const std::map<std::string, std::string>& labels = {});
+
+  // Everything in the text exposition format (version 0.0.4).
+  std::string Scrape() const;
+
+ private:
+  std::string service_;
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Family<prometheus::Counter>* requests_;
+  prometheus::Family<prometheus::Histogram>* latency_;
+  prometheus::Gauge* in_flight_;
+  std::map<std::string, prometheus::Family<prometheus::Gauge>*> gauges_;
+};
+
+}  // namespace evr::server
+
+#endif  // EVROUTE_SERVER_METRICS_H_

@@ -147,6 +147,7 @@ paths:
     get:
       x-evr-server: [router, csdb]
       summary: Prometheus metrics (text exposition format 0.0.4); docs/metrics.md lists them
+      description: Also served alone on --metrics-listen ADDR.
       responses:
         '200': {description: metrics, content: {text/plain: {}}}
   /v1/plan:

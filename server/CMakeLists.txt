@@ -12,9 +12,14 @@ evr_set_warnings(evr_server_main)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(prometheus-cpp CONFIG REQUIRED)
-add_library(evr_http_server STATIC http_server.cc metrics.cc)
+# Metrics (prometheus-cpp) and the gRPC interceptor that counts calls: both servers link it.
+add_library(evr_server_metrics STATIC metrics.cc grpc_metrics.cc)
+target_include_directories(evr_server_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evr_server_metrics PUBLIC evr_proto gRPC::grpc++ prometheus-cpp::core PRIVATE absl::strings)
+evr_set_warnings(evr_server_metrics)
+add_library(evr_http_server STATIC http_server.cc)
 target_include_directories(evr_http_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evr_http_server PUBLIC evr_proto gRPC::grpc++ prometheus-cpp::core absl::status absl::statusor
+target_link_libraries(evr_http_server PUBLIC evr_server_metrics evr_server_main evr_proto gRPC::grpc++ absl::status absl::statusor
                       PRIVATE PkgConfig::CPP_HTTPLIB spdlog::spdlog fmt::fmt absl::strings)
 evr_set_warnings(evr_http_server)
 
@@ -22,7 +27,8 @@ evr_set_warnings(evr_http_server)
 if(TARGET evr_csdb)
   add_library(evr_csdb_service STATIC csdb_service.cc csdb_server.cc csdb_stations.cc)
   target_include_directories(evr_csdb_service PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_storage evr_import gRPC::grpc++ gRPC::grpc++_reflection)
+  target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_storage evr_import evr_server_metrics gRPC::grpc++
+                        gRPC::grpc++_reflection)
   evr_set_warnings(evr_csdb_service)
 
   add_library(evr_csdb_http STATIC csdb_http.cc)

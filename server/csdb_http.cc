@@ -116,15 +116,17 @@ void AddWriteRoutes(HttpServer& http, const std::shared_ptr<Stub>& stub) {
 
 }  // namespace
 
-void AddCsdbRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel, const csdb::Database& db) {
+void AddCsdbRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel) {
   std::shared_ptr<Stub> stub = cpb::Csdb::NewStub(std::move(channel));
   AddReadRoutes(http, stub);
   AddWriteRoutes(http, stub);
-  http.metrics()
-      .Gauge("evr_csdb_stations", "Charging stations the CSDB serves")
+}
+
+std::function<void()> AddCsdbGauges(Metrics& metrics, const csdb::Database& db) {
+  metrics.Gauge("evr_csdb_stations", "Charging stations the CSDB serves")
       .Set(static_cast<double>(db.stations().size()));
-  prometheus::Gauge& scenarios = http.metrics().Gauge("evr_csdb_scenarios", "Scenarios in the CSDB");
-  http.ServeMetrics([&db, &scenarios] { scenarios.Set(static_cast<double>(db.ListScenarios().size())); });
+  prometheus::Gauge& scenarios = metrics.Gauge("evr_csdb_scenarios", "Scenarios in the CSDB");
+  return [&db, &scenarios] { scenarios.Set(static_cast<double>(db.ListScenarios().size())); };
 }
 
 }  // namespace evr::server

@@ -22,6 +22,7 @@
 //   POST   /v1/statistics:import             ImportStatistics               (write)
 //   GET    /v1/statistics                    ExportStatistics (?scenario)
 //   GET    /metrics                          Prometheus metrics
+#include <functional>
 #include <memory>
 
 #include <grpcpp/grpcpp.h>
@@ -31,8 +32,12 @@
 
 namespace evr::server {
 
-// `db` (read for the stations and scenarios gauges) must outlive `http`.
-void AddCsdbRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel, const csdb::Database& db);
+// Every route above but /metrics.
+void AddCsdbRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel);
+
+// The stations and scenarios gauges; returns what updates them before each scrape. `db` must
+// outlive the metrics' servers.
+std::function<void()> AddCsdbGauges(Metrics& metrics, const csdb::Database& db);
 
 }  // namespace evr::server
 

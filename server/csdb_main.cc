@@ -15,6 +15,7 @@
 #include "server/csdb_server.h"
 #include "server/csdb_stations.h"
 #include "server/http_server.h"
+#include "server/metrics.h"
 #include "server/server_main.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -27,13 +28,15 @@ constexpr char kUsage[] = R"(usage:
               [--station-type fast|normal|all] [--token T] [--tls-cert FILE --tls-key FILE]
               [--sync full|normal] [--drain-s S] [--port-file FILE]
               [--log-level debug|info|warn|error] [--http-listen ADDR [--http-port-file FILE]]
+              [--metrics-listen ADDR [--metrics-port-file FILE]]
 
 --store PATH is a SQLite file (created if absent) or "none" for memory only.
 --dataset reads the stations of an evr-prepare data set; --stations a BNetzA register or
 id,name,lat,lon,points,kw CSV. Station i of the source is "stations/i".
 --listen 127.0.0.1:0 picks a free port; --port-file writes the port there once serving.
 --http-listen also serves the API as HTTP/JSON (POST /v1/waits, GET /v1/stations/{id}, ...; writes
-need the same bearer token) and Prometheus metrics (GET /metrics), off by default.
+need the same bearer token) and Prometheus metrics (GET /metrics), off by default;
+--metrics-listen serves GET /metrics alone.
 )";
 
 struct Options {
@@ -70,20 +73,6 @@ void AddFlags(Flags& flags, Options& o) {
     return absl::OkStatus();
   });
   server::AddServerFlags(flags, &o.server.listen, &o.main);
-}
-
-// The HTTP port beside gRPC, serving once this returns; null (and ok) without --http-listen.
-absl::StatusOr<std::unique_ptr<server::HttpServer>> StartHttp(const server::ServerMainOptions& main,
-                                                              server::CsdbServer& csdb, const csdb::Database& db) {
-  if (main.http_listen.empty()) return nullptr;
-  absl::StatusOr<std::unique_ptr<server::HttpServer>> http =
-      server::HttpServer::Bind({main.http_listen, 16 << 20, "csdb"});
-  if (!http.ok()) return http.status();
-  server::AddCsdbRoutes(**http, csdb.InProcessChannel(), db);
-  (*http)->Start();
-  spdlog::info("HTTP on {} (port {}): {}", main.http_listen, (*http)->port(), (*http)->RouteList());
-  if (!main.http_port_file.empty()) server::WritePortFile(main.http_port_file, (*http)->port());
-  return http;
 }
 
 int Run(int argc, char** argv) {
@@ -128,6 +117,8 @@ int Run(int argc, char** argv) {
   spdlog::info("store {}: {} scenarios restored in {:.1f} ms", o.store, db.ListScenarios().size(),
                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - restore_start).count());
 
+  server::Metrics metrics("csdb");
+  o.server.metrics = &metrics;
   absl::StatusOr<std::unique_ptr<server::CsdbServer>> server = server::CsdbServer::Start(&db, o.server);
   if (!server.ok()) {
     spdlog::error("{}", server.status().message());
@@ -137,15 +128,21 @@ int Run(int argc, char** argv) {
                o.server.token.empty() ? "" : ", writes need a bearer token",
                o.server.tls_cert_file.empty() ? "" : ", TLS");
 
-  absl::StatusOr<std::unique_ptr<server::HttpServer>> http = StartHttp(o.main, **server, db);
+  server::CsdbServer& csdb = **server;
+  absl::StatusOr<server::HttpServers> http = server::StartHttpServers(
+      o.main, 16 << 20, &metrics,
+      [&](server::HttpServer& h) {
+        server::AddCsdbRoutes(h, csdb.InProcessChannel());
+        return absl::OkStatus();
+      },
+      server::AddCsdbGauges(metrics, db));
   if (!http.ok()) {
     spdlog::error("{}", http.status().message());
     return 1;
   }
-  server::ServeUntilSignal(o.main, signals, (*server)->port(), [&](std::chrono::milliseconds drain) {
-    // HTTP first: its calls go through gRPC, which must still serve them while they drain.
-    if (*http) (*http)->Stop();
-    (*server)->Shutdown(drain);
+  server::ServeUntilSignal(o.main, signals, csdb.port(), [&](std::chrono::milliseconds drain) {
+    http->Stop();  // first: its calls go through gRPC, which must still serve them while they drain
+    csdb.Shutdown(drain);
   });
   if (store) {
     if (absl::Status s = store->Close(); !s.ok()) {

@@ -1,12 +1,16 @@
 #include "server/csdb_server.h"
 
 #include <fstream>
+#include <memory>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 
 #include "absl/strings/str_cat.h"
+#include "server/grpc_metrics.h"
 
 namespace evr::server {
 namespace {
@@ -59,6 +63,11 @@ absl::StatusOr<std::unique_ptr<CsdbServer>> CsdbServer::Start(csdb::Database* db
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.listen, credentials, &s->port_);
   builder.RegisterService(s->service_.get());
+  if (options.metrics != nullptr) {
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+    interceptors.push_back(MetricsInterceptorFactory(options.metrics, /*router=*/false));
+    builder.experimental().SetInterceptorCreators(std::move(interceptors));
+  }
   s->server_ = builder.BuildAndStart();
   if (!s->server_ || s->port_ == 0) {
     if (options.tls_cert_file.empty()) {

@@ -10,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "csdb/database.h"
 #include "server/csdb_service.h"
+#include "server/metrics.h"
 
 namespace evr::server {
 
@@ -17,6 +18,7 @@ struct CsdbServerOptions {
   std::string listen = "127.0.0.1:50052";   // port 0: pick a free one (see port())
   std::string token;                        // bearer token for write methods
   std::string tls_cert_file, tls_key_file;  // both set: TLS, else plaintext
+  Metrics* metrics = nullptr;               // counts every call when set; must outlive the server
 };
 
 // A running csdb gRPC server: the Csdb service, grpc.health.v1 and server reflection.

@@ -13,52 +13,11 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
 #include "absl/strings/string_view.h"
+#include "server/grpc_metrics.h"
 #include "spdlog/spdlog.h"
 
 namespace evr::server {
 namespace {
-
-// The gRPC code's canonical name ("NOT_FOUND"), as the JSON error body's "code".
-const char* CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::UNKNOWN:
-      return "UNKNOWN";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return "PERMISSION_DENIED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED:
-      return "ABORTED";
-    case grpc::StatusCode::OUT_OF_RANGE:
-      return "OUT_OF_RANGE";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS:
-      return "DATA_LOSS";
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return "UNAUTHENTICATED";
-    default:
-      return "UNKNOWN";
-  }
-}
 
 // JSON string escaping for error messages (which quote user input).
 std::string JsonString(absl::string_view s) {
@@ -168,7 +127,7 @@ HttpResponse ErrorResponse(int http_status, const std::string& code, const std::
 }
 
 HttpResponse ErrorResponse(const grpc::Status& status) {
-  return ErrorResponse(HttpStatusOf(status.error_code()), CodeName(status.error_code()), status.error_message());
+  return ErrorResponse(HttpStatusOf(status.error_code()), GrpcCodeName(status.error_code()), status.error_message());
 }
 
 HttpResponse JsonResponse(const google::protobuf::Message& message) {
@@ -193,18 +152,18 @@ absl::Status ParseJsonBody(const std::string& body, google::protobuf::Message* m
   return absl::OkStatus();
 }
 
-HttpServer::HttpServer(Options options)
-    : options_(std::move(options)), server_(std::make_unique<httplib::Server>()), metrics_(options_.service) {}
+HttpServer::HttpServer(Options options, Metrics* metrics)
+    : options_(std::move(options)), server_(std::make_unique<httplib::Server>()), metrics_(metrics) {}
 
 HttpServer::~HttpServer() { Stop(); }
 
-absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Bind(Options options) {
+absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Bind(Options options, Metrics* metrics) {
   std::string host;
   int port = 0;
   if (!SplitHostPort(options.listen, &host, &port)) {
     return absl::InvalidArgumentError(absl::StrCat("--http-listen must be HOST:PORT, got '", options.listen, "'"));
   }
-  std::unique_ptr<HttpServer> s(new HttpServer(std::move(options)));
+  std::unique_ptr<HttpServer> s(new HttpServer(std::move(options), metrics));
   httplib::Server& http = *s->server_;
   http.set_payload_max_length(s->options_.max_body_bytes);
   // Short keep-alive: a browser's idle connection must not hold Stop (and SIGTERM) for long.
@@ -221,7 +180,7 @@ absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Bind(Options options) {
                                     : "the request could not be read";
     const HttpResponse out = ErrorResponse(res.status, code, message);
     res.set_content(out.body, out.content_type);
-    srv->metrics_.RecordRequest(req.method, "unrouted", res.status, 0);
+    srv->metrics_->RecordRequest(req.method, "unrouted", res.status, 0);
   });
   if (port == 0) {
     port = http.bind_to_any_port(host);
@@ -239,7 +198,7 @@ void HttpServer::Handle(const std::string& method, const std::string& path, Http
   auto wrapped = [this, method, path, post, handler = std::move(handler)](const httplib::Request& r,
                                                                           httplib::Response& res) {
     const auto start = std::chrono::steady_clock::now();
-    metrics_.AddInFlight(1);
+    metrics_->AddInFlight(1);
     HttpResponse out;
     if (post && !JsonContentType(r.get_header_value("Content-Type"))) {
       out = ErrorResponse(
@@ -256,9 +215,9 @@ void HttpServer::Handle(const std::string& method, const std::string& path, Http
     }
     res.status = out.status;
     res.set_content(out.body, out.content_type);
-    metrics_.AddInFlight(-1);
-    metrics_.RecordRequest(method, path, out.status,
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    metrics_->AddInFlight(-1);
+    metrics_->RecordRequest(method, path, out.status,
+                            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
   if (post) {
     server_->Post(PathRegex(path), wrapped);
@@ -282,10 +241,46 @@ void HttpServer::ServeMetrics(std::function<void()> before_scrape) {
   Handle("GET", "/metrics", [this, before_scrape = std::move(before_scrape)](const HttpRequest&) {
     if (before_scrape) before_scrape();
     HttpResponse r;
-    r.body = metrics_.Scrape();
+    r.body = metrics_->Scrape();
     r.content_type = "text/plain; version=0.0.4; charset=utf-8";
     return r;
   });
+}
+
+void HttpServers::Stop() {
+  if (http) http->Stop();
+  if (metrics) metrics->Stop();
+}
+
+absl::StatusOr<HttpServers> StartHttpServers(const ServerMainOptions& main, size_t max_body_bytes, Metrics* metrics,
+                                             const std::function<absl::Status(HttpServer&)>& add_routes,
+                                             const std::function<void()>& before_scrape) {
+  HttpServers out;
+  if (!main.http_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<HttpServer>> http = HttpServer::Bind({main.http_listen, max_body_bytes}, metrics);
+    if (!http.ok()) return http.status();
+    if (absl::Status s = add_routes(**http); !s.ok()) return s;
+    (*http)->ServeMetrics(before_scrape);
+    out.http = *std::move(http);
+  }
+  if (!main.metrics_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<HttpServer>> m = HttpServer::Bind({main.metrics_listen, 1 << 16}, metrics);
+    if (!m.ok()) return m.status();
+    (*m)->ServeMetrics(before_scrape);
+    out.metrics = *std::move(m);
+  }
+  // Started only once both are bound, so that a failure leaves nothing running.
+  if (out.http) {
+    out.http->Start();
+    spdlog::info("HTTP on {} (port {}): {}", main.http_listen, out.http->port(), out.http->RouteList());
+    if (!main.http_port_file.empty()) WritePortFile(main.http_port_file, out.http->port());
+  }
+  if (out.metrics) {
+    out.metrics->Start();
+    spdlog::info("metrics on {} (port {}): GET /metrics", main.metrics_listen, out.metrics->port());
+    if (!main.metrics_port_file.empty()) WritePortFile(main.metrics_port_file, out.metrics->port());
+  }
+  return out;
 }
 
 std::string HttpServer::RouteList() const { return absl::StrJoin(routes_, ", "); }

@@ -19,6 +19,7 @@
 
 #include "absl/status/statusor.h"
 #include "server/metrics.h"
+#include "server/server_main.h"
 
 namespace httplib {
 class Server;
@@ -69,11 +70,11 @@ class HttpServer {
   struct Options {
     std::string listen;               // host:port; port 0 picks a free one
     size_t max_body_bytes = 4 << 20;  // larger bodies are a 413
-    std::string service;              // "router" or "csdb": the metrics' prefix label
   };
 
-  // Binds the port (nothing is served before Start).
-  static absl::StatusOr<std::unique_ptr<HttpServer>> Bind(Options options);
+  // Binds the port (nothing is served before Start). Calls are counted in `metrics`, which must
+  // outlive the server (the gRPC server's interceptor counts into the same).
+  static absl::StatusOr<std::unique_ptr<HttpServer>> Bind(Options options, Metrics* metrics);
   ~HttpServer();
 
   // A route; `path` is in OpenAPI form ("/v1/stations/{id}"), each {name} matching one path
@@ -84,7 +85,7 @@ class HttpServer {
   // GET /metrics: the registry's text exposition, after `before_scrape` (gauges read on demand).
   void ServeMetrics(std::function<void()> before_scrape);
 
-  Metrics& metrics() { return metrics_; }
+  Metrics& metrics() { return *metrics_; }
   int port() const { return port_; }
   // "GET /v1/dataset, POST /v1/plan, ...": the served routes, for the log and the OpenAPI test.
   std::string RouteList() const;
@@ -95,15 +96,27 @@ class HttpServer {
   void Stop();
 
  private:
-  explicit HttpServer(Options options);
+  HttpServer(Options options, Metrics* metrics);
 
   Options options_;
   std::unique_ptr<httplib::Server> server_;
-  Metrics metrics_;
+  Metrics* metrics_;
   std::vector<std::string> routes_;
   std::thread thread_;
   int port_ = 0;
 };
+
+// What a server main starts beside gRPC: --http-listen's server (the routes `add_routes` adds,
+// and /metrics) and --metrics-listen's (/metrics alone), each null without its flag. Both serve
+// once StartHttpServers returns, are logged, and their port files written.
+struct HttpServers {
+  std::unique_ptr<HttpServer> http, metrics;
+  // Before the gRPC server's shutdown: the HTTP calls in flight go through it.
+  void Stop();
+};
+absl::StatusOr<HttpServers> StartHttpServers(const ServerMainOptions& main, size_t max_body_bytes, Metrics* metrics,
+                                             const std::function<absl::Status(HttpServer&)>& add_routes,
+                                             const std::function<void()>& before_scrape);
 
 // --- template implementation ---------------------------------------------------------------------
 

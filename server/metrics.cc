@@ -32,6 +32,24 @@ Metrics::Metrics(std::string service)
                     .Help("HTTP requests being handled now")
                     .Register(*registry_)
                     .Add({{"service", service_}});
+  grpc_calls_ = &prometheus::BuildCounter()
+                     .Name("evr_grpc_requests_total")
+                     .Help("gRPC calls answered (HTTP's included), by method and status code")
+                     .Register(*registry_);
+  grpc_latency_ = &prometheus::BuildHistogram()
+                       .Name("evr_grpc_request_duration_seconds")
+                       .Help("gRPC call latency from the call's start to its status, by method")
+                       .Register(*registry_);
+  grpc_in_flight_ = &prometheus::BuildGauge()
+                         .Name("evr_grpc_requests_in_flight")
+                         .Help("gRPC calls being handled now")
+                         .Register(*registry_)
+                         .Add({{"service", service_}});
+}
+
+void Metrics::RecordGrpc(const std::string& method, const std::string& code, double seconds) {
+  grpc_calls_->Add({{"service", service_}, {"method", method}, {"code", code}}).Increment();
+  grpc_latency_->Add({{"service", service_}, {"method", method}}, LatencyBuckets()).Observe(seconds);
 }
 
 void Metrics::RecordRequest(const std::string& method, const std::string& path, int status, double seconds) {
@@ -47,6 +65,15 @@ prometheus::Gauge& Metrics::Gauge(const std::string& name, const std::string& he
   auto it = gauges_.find(name);
   if (it == gauges_.end()) {
     it = gauges_.emplace(name, &prometheus::BuildGauge().Name(name).Help(help).Register(*registry_)).first;
+  }
+  return it->second->Add(labels);
+}
+
+prometheus::Counter& Metrics::Counter(const std::string& name, const std::string& help,
+                                      const std::map<std::string, std::string>& labels) {
+  auto it = counters_.find(name);
+  if (it == counters_.end()) {
+    it = counters_.emplace(name, &prometheus::BuildCounter().Name(name).Help(help).Register(*registry_)).first;
   }
   return it->second->Add(labels);
 }

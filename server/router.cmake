@@ -5,8 +5,8 @@ add_library(evr_router_service STATIC
   ${CMAKE_CURRENT_LIST_DIR}/router_server.cc
   ${CMAKE_CURRENT_LIST_DIR}/csdb_oracle.cc)
 target_include_directories(evr_router_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evr_router_service PUBLIC evr_planner evr_storage evr_export evr_proto gRPC::grpc++ gRPC::grpc++_reflection
-                      Threads::Threads)
+target_link_libraries(evr_router_service PUBLIC evr_planner evr_storage evr_export evr_proto evr_server_metrics gRPC::grpc++
+                      gRPC::grpc++_reflection Threads::Threads)
 evr_set_warnings(evr_router_service)
 
 # The router's HTTP routes and map page; the page's files are found in the source tree by default.

@@ -93,30 +93,6 @@ absl::StatusOr<std::string> ReadFile(const std::string& path) {
   return ss.str();
 }
 
-// Data set figures as gauges, and the service's own counters read at each scrape.
-void AddRouterMetrics(HttpServer& http, RouterStub& stub, RouterService& service) {
-  routerpb::GetDatasetInfoRequest req;
-  routerpb::DatasetInfo info;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-  if (stub.GetDatasetInfo(&ctx, req, &info).ok()) {
-    Metrics& m = http.metrics();
-    m.Gauge("evr_dataset_info", "The served data set (value 1)",
-            {{"path", info.path()},
-             {"fingerprint", info.fingerprint()},
-             {"format_version", absl::StrCat(info.format_version())}})
-        .Set(1);
-    m.Gauge("evr_dataset_nodes", "Road network nodes of the data set").Set(static_cast<double>(info.nodes()));
-    m.Gauge("evr_dataset_arcs", "Road network arcs of the data set").Set(static_cast<double>(info.arcs()));
-    m.Gauge("evr_dataset_stations", "Charging stations of the data set").Set(info.stations());
-    m.Gauge("evr_dataset_length_km", "Road length of the data set").Set(info.total_length_km());
-  }
-  http.metrics().Gauge("evr_router_search_threads", "Searches that run at once").Set(service.threads());
-  prometheus::Gauge& interrupted = http.metrics().Gauge(
-      "evr_router_interrupted_searches", "Searches stopped by a deadline or a cancellation since the start");
-  http.ServeMetrics([&service, &interrupted] { interrupted.Set(static_cast<double>(service.interrupted_searches())); });
-}
-
 }  // namespace
 
 std::string DefaultWebDir() {
@@ -167,7 +143,7 @@ std::string NetworkJson(const RoadNetworkView& net, int zoom) {
 }
 
 absl::Status AddRouterRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel, const RoutingData& data,
-                             RouterService& service, const RouterHttpOptions& options) {
+                             const RouterHttpOptions& options) {
   std::shared_ptr<RouterStub> stub = routerpb::Router::NewStub(channel);
   http.Handle("POST", "/v1/plan", [stub](const HttpRequest& r) { return Plan(*stub, r); });
   http.Handle("POST", "/v1/pareto", [stub](const HttpRequest& r) { return Pareto(*stub, r); });
@@ -191,8 +167,29 @@ absl::Status AddRouterRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> ch
   if (absl::Status s = http.ServeFiles("/leaflet/", options.leaflet_dir); !s.ok()) {
     return absl::NotFoundError(absl::StrCat(s.message(), "; install libjs-leaflet or pass --leaflet-dir"));
   }
-  AddRouterMetrics(http, *stub, service);
   return absl::OkStatus();
+}
+
+std::function<void()> AddRouterGauges(Metrics& m, std::shared_ptr<grpc::Channel> channel, RouterService& service) {
+  std::unique_ptr<RouterStub> stub = routerpb::Router::NewStub(std::move(channel));
+  routerpb::DatasetInfo info;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  if (stub->GetDatasetInfo(&ctx, routerpb::GetDatasetInfoRequest(), &info).ok()) {
+    m.Gauge("evr_dataset_info", "The served data set (value 1)",
+            {{"path", info.path()},
+             {"fingerprint", info.fingerprint()},
+             {"format_version", absl::StrCat(info.format_version())}})
+        .Set(1);
+    m.Gauge("evr_dataset_nodes", "Road network nodes of the data set").Set(static_cast<double>(info.nodes()));
+    m.Gauge("evr_dataset_arcs", "Road network arcs of the data set").Set(static_cast<double>(info.arcs()));
+    m.Gauge("evr_dataset_stations", "Charging stations of the data set").Set(info.stations());
+    m.Gauge("evr_dataset_length_km", "Road length of the data set").Set(info.total_length_km());
+  }
+  m.Gauge("evr_router_search_threads", "Searches that run at once").Set(service.threads());
+  prometheus::Gauge& interrupted =
+      m.Gauge("evr_router_interrupted_searches", "Searches stopped by a deadline or a cancellation since the start");
+  return [&service, &interrupted] { interrupted.Set(static_cast<double>(service.interrupted_searches())); };
 }
 
 }  // namespace evr::server

@@ -9,6 +9,7 @@
 // cancellation, the worker queue and the CSDB choice, and going through the channel gives HTTP
 // all of that unchanged (and leaves router_service.cc, which others edit, as it is). The cost is
 // one protobuf encode and decode per call, microseconds against a search's milliseconds.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -32,9 +33,14 @@ std::string DefaultWebDir();
 inline constexpr char kDefaultLeafletDir[] = "/usr/share/javascript/leaflet";
 
 // Adds every router route to `http`; `channel` reaches `service`, and `data` is its data set.
-// The data set's figures also become gauges of /metrics.
+// Adds the API and page routes to `http` (not /metrics); `channel` reaches the Router service over
+// `data`.
 absl::Status AddRouterRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel, const RoutingData& data,
-                             RouterService& service, const RouterHttpOptions& options);
+                             const RouterHttpOptions& options);
+
+// The data set's figures as gauges of `metrics`; returns what updates the service's own before
+// each scrape (HttpServer::ServeMetrics's argument).
+std::function<void()> AddRouterGauges(Metrics& metrics, std::shared_ptr<grpc::Channel> channel, RouterService& service);
 
 // The data set's roads for a map at `zoom` (0..18): the arcs' shapes cut into segments whose ends
 // fall into different cells of a grid about three pixels wide, one per pair of cells, as a flat

@@ -9,6 +9,7 @@
 #include "router/tools/absl_fmt.h"
 #include "router/tools/flags.h"
 #include "server/http_server.h"
+#include "server/metrics.h"
 #include "server/router_http.h"
 #include "server/router_server.h"
 #include "server/server_main.h"
@@ -22,13 +23,15 @@ constexpr char kUsage[] = R"(usage:
   router-server --dataset FILE [--listen ADDR] [--csdb ADDR] [--threads N] [--drain-s S]
                 [--port-file FILE] [--log-level debug|info|warn|error]
                 [--http-listen ADDR [--http-port-file FILE] [--web-dir DIR] [--leaflet-dir DIR]]
+                [--metrics-listen ADDR [--metrics-port-file FILE]]
 
 --listen defaults to 127.0.0.1:50051; 127.0.0.1:0 picks a free port (--port-file writes it
 there once serving). --csdb is the CSDB plans ask for waits unless a request names another.
 --threads is the number of searches run at once (default: one per core); more calls queue.
 SIGTERM/SIGINT: health NOT_SERVING, in-flight calls drain for up to --drain-s (default 5) s.
 --http-listen also serves the API as HTTP/JSON (POST /v1/plan, POST /v1/pareto, GET /v1/dataset),
-Prometheus metrics (GET /metrics) and the map page (GET /), off by default.
+Prometheus metrics (GET /metrics) and the map page (GET /), off by default; --metrics-listen
+serves GET /metrics alone.
 )";
 
 struct Options {
@@ -36,23 +39,6 @@ struct Options {
   server::ServerMainOptions main;
   server::RouterHttpOptions http{server::DefaultWebDir(), server::kDefaultLeafletDir};
 };
-
-// The HTTP port beside gRPC, serving once this returns; null (and ok) without --http-listen.
-absl::StatusOr<std::unique_ptr<server::HttpServer>> StartHttp(const Options& options, server::RouterServer& router) {
-  if (options.main.http_listen.empty()) return nullptr;
-  absl::StatusOr<std::unique_ptr<server::HttpServer>> http =
-      server::HttpServer::Bind({options.main.http_listen, 4 << 20, "router"});
-  if (!http.ok()) return http.status();
-  if (absl::Status s =
-          server::AddRouterRoutes(**http, router.InProcessChannel(), router.data(), router.service(), options.http);
-      !s.ok()) {
-    return s;
-  }
-  (*http)->Start();
-  spdlog::info("HTTP on {} (port {}): {}", options.main.http_listen, (*http)->port(), (*http)->RouteList());
-  if (!options.main.http_port_file.empty()) server::WritePortFile(options.main.http_port_file, (*http)->port());
-  return http;
-}
 
 int Run(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("router");
@@ -78,6 +64,8 @@ int Run(int argc, char** argv) {
 
   const sigset_t signals = server::BlockTerminationSignals();
 
+  server::Metrics metrics("router");
+  options.server.metrics = &metrics;
   absl::StatusOr<std::unique_ptr<server::RouterServer>> server = server::RouterServer::Start(options.server);
   if (!server.ok()) {
     spdlog::error("{}", server.status().message());
@@ -90,15 +78,20 @@ int Run(int argc, char** argv) {
   spdlog::info("router-server {} listening on {} (port {}), {} search threads, CSDB {}", ProgramVersion(),
                options.server.listen, (*server)->port(), (*server)->service().threads(),
                options.server.csdb.empty() ? std::string("none (requests must name one)") : options.server.csdb);
-  absl::StatusOr<std::unique_ptr<server::HttpServer>> http = StartHttp(options, **server);
+  server::RouterServer& router = **server;
+  absl::StatusOr<server::HttpServers> http = server::StartHttpServers(
+      options.main, 4 << 20, &metrics,
+      [&](server::HttpServer& h) {
+        return server::AddRouterRoutes(h, router.InProcessChannel(), router.data(), options.http);
+      },
+      server::AddRouterGauges(metrics, router.InProcessChannel(), router.service()));
   if (!http.ok()) {
     spdlog::error("{}", http.status().message());
     return 1;
   }
-  server::ServeUntilSignal(options.main, signals, (*server)->port(), [&](std::chrono::milliseconds drain) {
-    // HTTP first: its calls go through gRPC, which must still serve them while they drain.
-    if (*http) (*http)->Stop();
-    (*server)->Shutdown(drain);
+  server::ServeUntilSignal(options.main, signals, router.port(), [&](std::chrono::milliseconds drain) {
+    http->Stop();  // first: its calls go through gRPC, which must still serve them while they drain
+    router.Shutdown(drain);
   });
   spdlog::info("stopped cleanly");
   return 0;

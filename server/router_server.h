@@ -10,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "router/search/routing_data.h"
 #include "router/storage/dataset.h"
+#include "server/metrics.h"
 #include "server/router_service.h"
 
 namespace evr::server {
@@ -19,6 +20,7 @@ struct RouterServerOptions {
   std::string dataset;                     // the data set file to map
   std::string csdb;                        // default CSDB address; empty: none
   int threads = 0;                         // search workers; 0: one per core
+  Metrics* metrics = nullptr;              // counts every call when set; must outlive the server
 };
 
 // A running router gRPC server over one mapped data set: the Router service, grpc.health.v1 and

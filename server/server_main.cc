@@ -37,6 +37,9 @@ void AddServerFlags(Flags& flags, std::string* listen, ServerMainOptions* option
   flags.String("--http-listen", "ADDR", &options->http_listen,
                "also serve HTTP/JSON and /metrics on host:port (default: off)");
   flags.String("--http-port-file", "FILE", &options->http_port_file, "write the HTTP port here once serving");
+  flags.String("--metrics-listen", "ADDR", &options->metrics_listen,
+               "serve only GET /metrics on host:port (default: off; --http-listen serves it too)");
+  flags.String("--metrics-port-file", "FILE", &options->metrics_port_file, "write the metrics port here once serving");
   flags.Value("--log-level", "LEVEL", "debug, info, warn or error (default info)", [options](const std::string& v) {
     if (spdlog::level::from_str(v) == spdlog::level::off && v != "off") {
       return absl::InvalidArgumentError(absl::StrCat("unknown log level '", v, "'"));

@@ -20,10 +20,13 @@ struct ServerMainOptions {
   // HTTP/JSON beside gRPC: off unless --http-listen names an address.
   std::string http_listen;
   std::string http_port_file;
+  // /metrics alone, for a server without --http-listen (or on a port of its own).
+  std::string metrics_listen;
+  std::string metrics_port_file;
 };
 
 // Adds --listen (into *listen, whose value is the default), --drain-s, --port-file, --log-level,
-// --http-listen and --http-port-file.
+// --http-listen, --http-port-file, --metrics-listen and --metrics-port-file.
 void AddServerFlags(Flags& flags, std::string* listen, ServerMainOptions* options);
 
 // Writes `port` to `path` (a temporary name renamed, so a reader never sees a partial number).

@@ -243,11 +243,28 @@ def check_metrics(router, csdb, info):
             check('router: 413 counted', metric(m, 'evr_http_requests_total', code='413') >= 1)
             check('router: data set info', metric(m, 'evr_dataset_info', fingerprint=info['fingerprint']) == 1)
             check('router: data set stations', metric(m, 'evr_dataset_stations') == info['stations'])
+            # gRPC calls, HTTP's through the in-process channel and evr-query's over the network.
+            grpc_plans = metric(m, 'evr_grpc_requests_total', method='PlanChargingRoute', code='OK')
+            check('router: gRPC plans counted', grpc_plans == 3, grpc_plans)
+            check('router: gRPC NOT_FOUND counted',
+                  metric(m, 'evr_grpc_requests_total', method='PlanChargingRoute', code='NOT_FOUND') >= 1)
+            check('router: gRPC latency histogram',
+                  metric(m, 'evr_grpc_request_duration_seconds_count', method='PlanChargingRoute')
+                  == metric(m, 'evr_grpc_requests_total', method='PlanChargingRoute'))
+            check('router: search counters', metric(m, 'evr_router_search_expanded_total') > 0
+                  and metric(m, 'evr_router_pareto_queries_total') >= 1, metric(m, 'evr_router_pareto_queries_total'))
         else:
             check('csdb: 401 counted', metric(m, 'evr_http_requests_total', path='/v1/stops:announce', code='401') >= 2)
             check('csdb: stations gauge', metric(m, 'evr_csdb_stations') == info['stations'],
                   metric(m, 'evr_csdb_stations'))
             check('csdb: scenarios gauge', metric(m, 'evr_csdb_scenarios') >= 1)
+            check('csdb: gRPC writes refused counted',
+                  metric(m, 'evr_grpc_requests_total', method='AnnounceStops', code='UNAUTHENTICATED') >= 2)
+            check('csdb: gRPC writes counted', metric(m, 'evr_grpc_requests_total', method='AnnounceStops', code='OK') == 1)
+            st, text, _ = call(server.metrics_base, 'GET', '/metrics')
+            check('csdb: --metrics-listen serves /metrics', st == 200 and 'evr_grpc_requests_total{' in text, st)
+            st, _, _ = call(server.metrics_base, 'POST', '/v1/waits', {})
+            check('csdb: --metrics-listen serves nothing else', st == 404, st)
 
 
 def main():

@@ -82,6 +82,7 @@ def run(driver, router, out_dir):
         el.clear()
         el.send_keys(value)
     driver.find_element(By.CSS_SELECTOR, '#strategy option[value=STRATEGY_ADAPTIVE]').click()
+    driver.find_element(By.ID, 'csdb').click()  # waits from the CSDB: the router asks csdb-server
     map_el = driver.find_element(By.ID, 'map')
     w, h = map_el.size['width'], map_el.size['height']
     # Two clicks a few pixels from the two stations farthest apart (so that both snap to the
@@ -95,7 +96,10 @@ def run(driver, router, out_dir):
     wait.until(lambda d: d.find_element(By.ID, 'status').get_attribute('data-state') in ('done', 'error'))
     check('plan drawn', status.get_attribute('data-state') == 'done', status.text)
     request = driver.execute_script('return window.evr.lastRequest')
-    check('the page asked for a plan between its two clicks', request and 'location' in request['origin'], request)
+    check('the page asked for a plan between its two clicks', request and 'location' in request['origin']
+          and 'location' in request['destination'], request)
+    check('with the page\'s battery, strategy and CSDB choice', request and request['vehicle']['battery_kwh'] == 8
+          and request['strategy'] == 'STRATEGY_ADAPTIVE' and request['csdb']['enabled'], request)
     if failures:
         return failures
     st, plan, _ = call(router.base, 'POST', '/v1/plan', request)

@@ -20,23 +20,30 @@ OPENER = urllib.request.build_opener(urllib.request.ProxyHandler({}))
 
 
 class Server:
-    def __init__(self, name, argv, work):
+    def __init__(self, name, argv, work, metrics_listen=False):
         self.name = name
         self.port_file = os.path.join(work, f'{name}.port')
         self.http_port_file = os.path.join(work, f'{name}.http-port')
+        self.metrics_port_file = os.path.join(work, f'{name}.metrics-port')
         self.log_path = os.path.join(work, f'{name}.log')
         self.log = open(self.log_path, 'w')
         argv = argv + ['--listen', '127.0.0.1:0', '--port-file', self.port_file, '--http-listen', '127.0.0.1:0',
                        '--http-port-file', self.http_port_file, '--log-level', 'info']
+        if metrics_listen:
+            argv += ['--metrics-listen', '127.0.0.1:0', '--metrics-port-file', self.metrics_port_file]
         self.proc = subprocess.Popen(argv, stdout=self.log, stderr=subprocess.STDOUT)
         deadline = time.time() + 120
-        while not (os.path.exists(self.port_file) and os.path.exists(self.http_port_file)):
+        wanted = [self.port_file, self.http_port_file] + ([self.metrics_port_file] if metrics_listen else [])
+        while not all(os.path.exists(f) for f in wanted):
             if self.proc.poll() is not None or time.time() > deadline:
                 raise RuntimeError(f'{name} did not start:\n{self.log_text()}')
             time.sleep(0.1)
         self.grpc_port = int(open(self.port_file).read())
         self.http_port = int(open(self.http_port_file).read())
         self.base = f'http://127.0.0.1:{self.http_port}'
+        self.metrics_base = None
+        if metrics_listen:
+            self.metrics_base = f'http://127.0.0.1:{int(open(self.metrics_port_file).read())}'
 
     def log_text(self):
         self.log.flush()
@@ -61,7 +68,9 @@ class Server:
 
 
 def start_both(router_server, csdb_server, dataset, work, web_dir=None):
-    csdb = Server('csdb', [csdb_server, '--store', 'none', '--dataset', dataset, '--token', TOKEN], work)
+    # The CSDB also serves /metrics alone on a port of its own (--metrics-listen).
+    csdb = Server('csdb', [csdb_server, '--store', 'none', '--dataset', dataset, '--token', TOKEN], work,
+                  metrics_listen=True)
     router_argv = [router_server, '--dataset', dataset, '--csdb', f'127.0.0.1:{csdb.grpc_port}', '--threads', '2']
     if web_dir:
         router_argv += ['--web-dir', web_dir]

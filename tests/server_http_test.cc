@@ -84,6 +84,8 @@ TEST_CASE("metrics: requests, latency and gauges in the text format", "[http][me
   m.RecordRequest("POST", "/v1/plan", 200, 0.2);
   m.RecordRequest("POST", "/v1/plan", 400, 0.0001);
   m.Gauge("evr_dataset_stations", "stations").Set(7);
+  m.RecordGrpc("PlanChargingRoute", "NOT_FOUND", 0.001);
+  m.AddGrpcInFlight(2);
   const std::string text = m.Scrape();
   CHECK_THAT(text, Catch::Contains("# TYPE evr_http_requests_total counter"));
   CHECK_THAT(
@@ -97,6 +99,9 @@ TEST_CASE("metrics: requests, latency and gauges in the text format", "[http][me
       Catch::Contains(
           R"(evr_http_request_duration_seconds_bucket{method="POST",path="/v1/plan",service="router",le="0.005"} 2)"));
   CHECK_THAT(text, Catch::Contains("evr_dataset_stations 7"));
+  CHECK_THAT(text, Catch::Contains(
+                       R"(evr_grpc_requests_total{code="NOT_FOUND",method="PlanChargingRoute",service="router"} 1)"));
+  CHECK_THAT(text, Catch::Contains(R"(evr_grpc_requests_in_flight{service="router"} 2)"));
   CHECK_THAT(text, Catch::Contains(R"(evr_http_requests_in_flight{service="router"} 0)"));
 }
 

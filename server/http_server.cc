@@ -19,30 +19,47 @@
 namespace evr::server {
 namespace {
 
-// JSON string escaping for error messages (which quote user input).
+// The length of the valid UTF-8 sequence at s[i], or 0 (overlong forms and surrogates are not
+// told apart here: JSON readers accept them as they are).
+size_t Utf8Length(absl::string_view s, size_t i) {
+  const auto c = static_cast<unsigned char>(s[i]);
+  const size_t n = c < 0x80                   ? 1
+                   : (c >= 0xC2 && c <= 0xDF) ? 2
+                   : (c >= 0xE0 && c <= 0xEF) ? 3
+                   : (c >= 0xF0 && c <= 0xF4) ? 4
+                                              : 0;
+  if (n == 0 || i + n > s.size()) return 0;
+  for (size_t k = 1; k < n; ++k) {
+    if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return 0;
+  }
+  return n;
+}
+
+// A JSON string of `s`, which may quote the request (error messages do): escaped, and with
+// invalid UTF-8 replaced by U+FFFD so that the answer is always valid JSON.
 std::string JsonString(absl::string_view s) {
   std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += absl::StrCat("\\u00", absl::Hex(static_cast<unsigned char>(c), absl::kZeroPad2));
-        } else {
-          out += c;
-        }
+  for (size_t i = 0; i < s.size();) {
+    const char c = s[i];
+    const size_t n = Utf8Length(s, i);
+    if (n == 0) {
+      out += "\\ufffd";
+      ++i;
+      continue;
     }
+    if (n > 1) {
+      out.append(s.data() + i, n);
+    } else if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += absl::StrCat("\\u00", absl::Hex(static_cast<unsigned char>(c), absl::kZeroPad2));
+    } else {
+      out += c;
+    }
+    i += n;
   }
   return out + "\"";
 }
@@ -192,40 +209,76 @@ absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Bind(Options options, Me
   return s;
 }
 
+// One routed call: the handler's answer (or 415 / 413 / 400), written and counted. `body` is null
+// when it was not read: a GET, a DELETE, or a POST whose content type already rules it out.
+void HttpServer::Serve(const Route& route, const httplib::Request& r, const std::string* body, BodyState state,
+                       httplib::Response& res) {
+  const auto start = std::chrono::steady_clock::now();
+  metrics_->AddInFlight(1);
+  HttpResponse out;
+  const std::string content_type = r.get_header_value("Content-Type");
+  if (route.method == "POST" && !JsonContentType(content_type)) {
+    out = ErrorResponse(415, "UNSUPPORTED_MEDIA_TYPE",
+                        absl::StrCat("the body must be application/json, not '", content_type, "'"));
+  } else if (state == BodyState::kTooLarge) {
+    out = ErrorResponse(413, "PAYLOAD_TOO_LARGE",
+                        absl::StrCat("the body is larger than ", options_.max_body_bytes, " bytes"));
+  } else if (state == BodyState::kUnreadable) {
+    out = ErrorResponse(400, "INVALID_ARGUMENT", "the body could not be read (cut short or malformed chunks)");
+  } else {
+    HttpRequest req;
+    req.method = route.method;
+    if (body != nullptr) req.body = *body;
+    req.authorization = r.get_header_value("Authorization");
+    for (size_t i = 1; i < r.matches.size(); ++i) req.path_params.push_back(r.matches[i].str());
+    req.query = [&r](const std::string& key) { return r.get_param_value(key); };
+    out = route.handler(req);
+  }
+  // A body left unread (or read in part) must not be taken for the next request.
+  if (route.method == "POST" && state != BodyState::kRead) res.set_header("Connection", "close");
+  res.status = out.status;
+  res.set_content(out.body, out.content_type);
+  metrics_->AddInFlight(-1);
+  metrics_->RecordRequest(route.method, route.path, out.status,
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
 void HttpServer::Handle(const std::string& method, const std::string& path, HttpHandler handler) {
   routes_.push_back(absl::StrCat(method, " ", path));
-  const bool post = method == "POST";
-  auto wrapped = [this, method, path, post, handler = std::move(handler)](const httplib::Request& r,
-                                                                          httplib::Response& res) {
-    const auto start = std::chrono::steady_clock::now();
-    metrics_->AddInFlight(1);
-    HttpResponse out;
-    if (post && !JsonContentType(r.get_header_value("Content-Type"))) {
-      out = ErrorResponse(
-          415, "UNSUPPORTED_MEDIA_TYPE",
-          absl::StrCat("the body must be application/json, not '", r.get_header_value("Content-Type"), "'"));
+  auto route = std::make_shared<const Route>(Route{method, path, std::move(handler)});
+  if (method != "POST") {
+    const auto serve = [this, route](const httplib::Request& r, httplib::Response& res) {
+      Serve(*route, r, nullptr, BodyState::kNone, res);
+    };
+    if (method == "DELETE") {
+      server_->Delete(PathRegex(path), serve);
     } else {
-      HttpRequest req;
-      req.method = method;
-      req.body = r.body;
-      req.authorization = r.get_header_value("Authorization");
-      for (size_t i = 1; i < r.matches.size(); ++i) req.path_params.push_back(r.matches[i].str());
-      req.query = [&r](const std::string& key) { return r.get_param_value(key); };
-      out = handler(req);
+      server_->Get(PathRegex(path), serve);
     }
-    res.status = out.status;
-    res.set_content(out.body, out.content_type);
-    metrics_->AddInFlight(-1);
-    metrics_->RecordRequest(method, path, out.status,
-                            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  };
-  if (post) {
-    server_->Post(PathRegex(path), wrapped);
-  } else if (method == "DELETE") {
-    server_->Delete(PathRegex(path), wrapped);
-  } else {
-    server_->Get(PathRegex(path), wrapped);
+    return;
   }
+  // POST bodies are read here, under our limit: cpp-httplib 0.11 applies its own only to bodies
+  // with a Content-Length (not to chunked ones), and limits form-encoded ones (curl -d) to 8 KiB.
+  server_->Post(PathRegex(path), [this, route](const httplib::Request& r, httplib::Response& res,
+                                               const httplib::ContentReader& reader) {
+    if (!JsonContentType(r.get_header_value("Content-Type"))) return Serve(*route, r, nullptr, BodyState::kNone, res);
+    std::string body;
+    BodyState state = BodyState::kRead;
+    const bool read = reader([&](const char* data, size_t n) {
+      if (body.size() + n > options_.max_body_bytes) {
+        state = BodyState::kTooLarge;
+        return false;
+      }
+      body.append(data, n);
+      return true;
+    });
+    // cpp-httplib refuses a Content-Length over its limit (the same) before reading anything.
+    if (!read && state == BodyState::kRead) {
+      state = r.get_header_value<uint64_t>("Content-Length") > options_.max_body_bytes ? BodyState::kTooLarge
+                                                                                       : BodyState::kUnreadable;
+    }
+    Serve(*route, r, &body, state, res);
+  });
 }
 
 absl::Status HttpServer::ServeFiles(const std::string& url_prefix, const std::string& dir) {

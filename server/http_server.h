@@ -23,6 +23,8 @@
 
 namespace httplib {
 class Server;
+struct Request;
+struct Response;
 }  // namespace httplib
 
 namespace evr::server {
@@ -96,7 +98,14 @@ class HttpServer {
   void Stop();
 
  private:
+  struct Route {
+    std::string method, path;
+    HttpHandler handler;
+  };
+  enum class BodyState { kNone, kRead, kTooLarge, kUnreadable };
   HttpServer(Options options, Metrics* metrics);
+  void Serve(const Route& route, const httplib::Request& r, const std::string* body, BodyState state,
+             httplib::Response& res);
 
   Options options_;
   std::unique_ptr<httplib::Server> server_;

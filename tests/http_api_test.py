@@ -103,6 +103,14 @@ def check_router_errors(router):
     error_body('wrong content type', call(base, 'POST', '/v1/plan', {}, content_type='text/plain'), 415,
                'UNSUPPORTED_MEDIA_TYPE')
     error_body('oversize body', call(base, 'POST', '/v1/plan', raw=b' ' * (5 << 20)), 413, 'PAYLOAD_TOO_LARGE')
+    # Chunked: no Content-Length to refuse up front, the server stops reading at its limit.
+    error_body('oversize chunked body', call(base, 'POST', '/v1/plan', raw=iter([b' ' * (1 << 20)] * 5)), 413,
+               'PAYLOAD_TOO_LARGE')
+    # curl -d's form content type with a body over cpp-httplib's 8 KiB form limit is still read.
+    padded = json.dumps(plan_request('stations/999999', 'stations/0')) + ' ' * 20000
+    error_body('large form-typed body', call(base, 'POST', '/v1/plan', raw=padded.encode(),
+                                             content_type='application/x-www-form-urlencoded'), 404, 'NOT_FOUND')
+    error_body('non-UTF-8 body', call(base, 'POST', '/v1/plan', raw=b'\xff\xfe{"origin": 1}'), 400, 'INVALID_ARGUMENT')
     error_body('unknown station', call(base, 'POST', '/v1/plan', plan_request('stations/999999', 'stations/0')), 404,
                'NOT_FOUND')
     bad_battery = plan_request('stations/0', 'stations/1')

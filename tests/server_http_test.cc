@@ -56,6 +56,12 @@ TEST_CASE("error bodies are JSON with the code's name and the message escaped", 
   CHECK(s.fields().at("message").string_value() == "no \"x\"\\\n\x01 here");
 }
 
+TEST_CASE("error bodies stay valid UTF-8 when the message quotes bytes that are not", "[http]") {
+  const HttpResponse r = ErrorResponse(400, "INVALID_ARGUMENT", "got \xff\xfe and Gr\xc3\xbc\xc3\x9f, cut \xe2\x82");
+  CHECK(ParseObject(r.body).fields().at("message").string_value() ==
+        "got \xef\xbf\xbd\xef\xbf\xbd and Gr\xc3\xbc\xc3\x9f, cut \xef\xbf\xbd\xef\xbf\xbd");
+}
+
 TEST_CASE("request bodies: protobuf JSON, empty is the empty message, unknown fields fail", "[http]") {
   routerpb::PlanChargingRouteRequest req;
   REQUIRE(ParseJsonBody(R"({"origin": {"station": "stations/3"}, "vehicle": {"batteryKwh": 40}})", &req).ok());

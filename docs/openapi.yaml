@@ -21,7 +21,8 @@ info:
     JSON too, so that `curl -d '{...}'` works). Every HTTP call has a 60 s deadline.
 
     CSDB write methods need `Authorization: Bearer TOKEN` when csdb-server runs with `--token`,
-    exactly as over gRPC.
+    exactly as over gRPC. The CSDB's answers carry `Access-Control-Allow-Origin: *` (and OPTIONS
+    preflights are answered), so that the router's map page can ask it for waits.
 servers:
   - url: http://127.0.0.1:8080
     description: router-server --http-listen 127.0.0.1:8080
@@ -213,6 +214,12 @@ paths:
       responses:
         '200': {description: the segments, content: {application/json: {}}}
         default: {$ref: '#/components/responses/Error'}
+  /v1/map-config:
+    get:
+      x-evr-server: router
+      summary: 'What the map page needs to know: {"csdb_url": "..."} (router-server --map-csdb-url)'
+      responses:
+        '200': {description: the page's settings, content: {application/json: {}}}
   /v1/waits:
     post:
       x-evr-server: csdb

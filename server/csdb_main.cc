@@ -130,7 +130,7 @@ int Run(int argc, char** argv) {
 
   server::CsdbServer& csdb = **server;
   absl::StatusOr<server::HttpServers> http = server::StartHttpServers(
-      o.main, 16 << 20, &metrics,
+      o.main, {"", 16 << 20, /*cors=*/true}, &metrics,
       [&](server::HttpServer& h) {
         server::AddCsdbRoutes(h, csdb.InProcessChannel());
         return absl::OkStatus();

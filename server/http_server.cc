@@ -35,35 +35,6 @@ size_t Utf8Length(absl::string_view s, size_t i) {
   return n;
 }
 
-// A JSON string of `s`, which may quote the request (error messages do): escaped, and with
-// invalid UTF-8 replaced by U+FFFD so that the answer is always valid JSON.
-std::string JsonString(absl::string_view s) {
-  std::string out = "\"";
-  for (size_t i = 0; i < s.size();) {
-    const char c = s[i];
-    const size_t n = Utf8Length(s, i);
-    if (n == 0) {
-      out += "\\ufffd";
-      ++i;
-      continue;
-    }
-    if (n > 1) {
-      out.append(s.data() + i, n);
-    } else if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += absl::StrCat("\\u00", absl::Hex(static_cast<unsigned char>(c), absl::kZeroPad2));
-    } else {
-      out += c;
-    }
-    i += n;
-  }
-  return out + "\"";
-}
-
 // "/v1/stations/{id}" -> "/v1/stations/([^/]+)", which httplib matches against the whole path.
 std::string PathRegex(const std::string& path) {
   std::string out;
@@ -101,6 +72,35 @@ bool SplitHostPort(const std::string& listen, std::string* host, int* port) {
 }
 
 }  // namespace
+
+// A JSON string of `s`, which may quote the request (error messages do): escaped, and with
+// invalid UTF-8 replaced by U+FFFD so that the answer is always valid JSON.
+std::string JsonString(absl::string_view s) {
+  std::string out = "\"";
+  for (size_t i = 0; i < s.size();) {
+    const char c = s[i];
+    const size_t n = Utf8Length(s, i);
+    if (n == 0) {
+      out += "\\ufffd";
+      ++i;
+      continue;
+    }
+    if (n > 1) {
+      out.append(s.data() + i, n);
+    } else if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += absl::StrCat("\\u00", absl::Hex(static_cast<unsigned char>(c), absl::kZeroPad2));
+    } else {
+      out += c;
+    }
+    i += n;
+  }
+  return out + "\"";
+}
 
 int HttpStatusOf(grpc::StatusCode code) {
   switch (code) {
@@ -183,6 +183,15 @@ absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Bind(Options options, Me
   std::unique_ptr<HttpServer> s(new HttpServer(std::move(options), metrics));
   httplib::Server& http = *s->server_;
   http.set_payload_max_length(s->options_.max_body_bytes);
+  if (s->options_.cors) {
+    http.set_default_headers({{"Access-Control-Allow-Origin", "*"}});
+    http.Options(".*", [](const httplib::Request&, httplib::Response& res) {
+      res.status = 204;
+      res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE");
+      res.set_header("Access-Control-Allow-Headers", "Content-Type, Authorization");
+      res.set_header("Access-Control-Max-Age", "600");
+    });
+  }
   // Short keep-alive: a browser's idle connection must not hold Stop (and SIGTERM) for long.
   http.set_keep_alive_timeout(2);
   http.set_error_handler([srv = s.get()](const httplib::Request& req, httplib::Response& res) {
@@ -305,19 +314,21 @@ void HttpServers::Stop() {
   if (metrics) metrics->Stop();
 }
 
-absl::StatusOr<HttpServers> StartHttpServers(const ServerMainOptions& main, size_t max_body_bytes, Metrics* metrics,
+absl::StatusOr<HttpServers> StartHttpServers(const ServerMainOptions& main, HttpServer::Options http_options,
+                                             Metrics* metrics,
                                              const std::function<absl::Status(HttpServer&)>& add_routes,
                                              const std::function<void()>& before_scrape) {
   HttpServers out;
   if (!main.http_listen.empty()) {
-    absl::StatusOr<std::unique_ptr<HttpServer>> http = HttpServer::Bind({main.http_listen, max_body_bytes}, metrics);
+    http_options.listen = main.http_listen;
+    absl::StatusOr<std::unique_ptr<HttpServer>> http = HttpServer::Bind(http_options, metrics);
     if (!http.ok()) return http.status();
     if (absl::Status s = add_routes(**http); !s.ok()) return s;
     (*http)->ServeMetrics(before_scrape);
     out.http = *std::move(http);
   }
   if (!main.metrics_listen.empty()) {
-    absl::StatusOr<std::unique_ptr<HttpServer>> m = HttpServer::Bind({main.metrics_listen, 1 << 16}, metrics);
+    absl::StatusOr<std::unique_ptr<HttpServer>> m = HttpServer::Bind({main.metrics_listen, 1 << 16, false}, metrics);
     if (!m.ok()) return m.status();
     (*m)->ServeMetrics(before_scrape);
     out.metrics = *std::move(m);

@@ -18,6 +18,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "server/metrics.h"
 #include "server/server_main.h"
 
@@ -50,6 +51,8 @@ int HttpStatusOf(grpc::StatusCode code);
 // {"code": "NOT_FOUND", "message": "..."} with the HTTP status of `status`.
 HttpResponse ErrorResponse(const grpc::Status& status);
 HttpResponse ErrorResponse(int http_status, const std::string& code, const std::string& message);
+// `s` as a JSON string: quoted, escaped, invalid UTF-8 replaced by U+FFFD.
+std::string JsonString(absl::string_view s);
 // The message as protobuf JSON (proto field names, as evr-query --json prints them).
 HttpResponse JsonResponse(const google::protobuf::Message& message);
 // Parses a JSON request body into `message`; the 400 to answer otherwise.
@@ -72,6 +75,10 @@ class HttpServer {
   struct Options {
     std::string listen;               // host:port; port 0 picks a free one
     size_t max_body_bytes = 4 << 20;  // larger bodies are a 413
+    // Answers may be read by pages of other origins (Access-Control-Allow-Origin: *, preflights
+    // answered): the CSDB's, for the router's map page. Writes still need the bearer token, which
+    // a browser never sends on its own.
+    bool cors = false;
   };
 
   // Binds the port (nothing is served before Start). Calls are counted in `metrics`, which must
@@ -123,7 +130,8 @@ struct HttpServers {
   // Before the gRPC server's shutdown: the HTTP calls in flight go through it.
   void Stop();
 };
-absl::StatusOr<HttpServers> StartHttpServers(const ServerMainOptions& main, size_t max_body_bytes, Metrics* metrics,
+absl::StatusOr<HttpServers> StartHttpServers(const ServerMainOptions& main, HttpServer::Options http_options,
+                                             Metrics* metrics,
                                              const std::function<absl::Status(HttpServer&)>& add_routes,
                                              const std::function<void()>& before_scrape);
 

@@ -148,6 +148,12 @@ absl::Status AddRouterRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> ch
   http.Handle("POST", "/v1/plan", [stub](const HttpRequest& r) { return Plan(*stub, r); });
   http.Handle("POST", "/v1/pareto", [stub](const HttpRequest& r) { return Pareto(*stub, r); });
   http.Handle("GET", "/v1/dataset", [stub](const HttpRequest& r) { return Dataset(*stub, r); });
+  // What the page cannot know by itself: where the CSDB's HTTP API is.
+  http.Handle("GET", "/v1/map-config", [url = options.map_csdb_url](const HttpRequest&) {
+    HttpResponse r;
+    r.body = absl::StrCat("{\"csdb_url\": ", JsonString(url), "}");
+    return r;
+  });
   auto network = std::make_shared<NetworkCache>(data.network);
   http.Handle("GET", "/v1/network", [network](const HttpRequest& r) { return network->Get(r); });
   const std::string index = (std::filesystem::path(options.web_dir) / "index.html").string();

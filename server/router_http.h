@@ -2,7 +2,8 @@
 #define EVROUTE_SERVER_ROUTER_HTTP_H_
 
 // The router's HTTP/JSON routes (issue #17): POST /v1/plan, POST /v1/pareto, GET /v1/dataset, the
-// map page's GET /v1/network, the page itself (GET /, /web/, /leaflet/) and GET /metrics.
+// map page's GET /v1/network and GET /v1/map-config, the page itself (GET /, /web/, /leaflet/)
+// and GET /metrics.
 //
 // The API routes call the Router service through the gRPC server's in-process channel rather
 // than a function shared with the callback reactors: the reactors own the deadline, the
@@ -25,6 +26,9 @@ namespace evr::server {
 struct RouterHttpOptions {
   std::string web_dir;      // the map page's files (index.html, map.js, map.css)
   std::string leaflet_dir;  // Leaflet's leaflet.js, leaflet.css and images/
+  // The CSDB's HTTP base URL as the browser reaches it ("http://127.0.0.1:8081"): the page
+  // colours the stations by its waits. Empty: by power only.
+  std::string map_csdb_url;
 };
 
 // Where the page's files are when no flag names them: the source tree's server/web (a build

@@ -22,7 +22,8 @@ namespace {
 constexpr char kUsage[] = R"(usage:
   router-server --dataset FILE [--listen ADDR] [--csdb ADDR] [--threads N] [--drain-s S]
                 [--port-file FILE] [--log-level debug|info|warn|error]
-                [--http-listen ADDR [--http-port-file FILE] [--web-dir DIR] [--leaflet-dir DIR]]
+                [--http-listen ADDR [--http-port-file FILE] [--web-dir DIR] [--leaflet-dir DIR]
+                 [--map-csdb-url URL]]
                 [--metrics-listen ADDR [--metrics-port-file FILE]]
 
 --listen defaults to 127.0.0.1:50051; 127.0.0.1:0 picks a free port (--port-file writes it
@@ -37,7 +38,7 @@ serves GET /metrics alone.
 struct Options {
   server::RouterServerOptions server;
   server::ServerMainOptions main;
-  server::RouterHttpOptions http{server::DefaultWebDir(), server::kDefaultLeafletDir};
+  server::RouterHttpOptions http{server::DefaultWebDir(), server::kDefaultLeafletDir, ""};
 };
 
 int Run(int argc, char** argv) {
@@ -55,6 +56,8 @@ int Run(int argc, char** argv) {
   });
   flags.String("--web-dir", "DIR", &options.http.web_dir,
                absl::StrCat("the map page's files (default ", options.http.web_dir, ")"));
+  flags.String("--map-csdb-url", "URL", &options.http.map_csdb_url,
+               "the CSDB's HTTP API as the map page's browser reaches it (colours stations by wait)");
   flags.String("--leaflet-dir", "DIR", &options.http.leaflet_dir,
                absl::StrCat("Leaflet's files (default ", options.http.leaflet_dir, ", Debian's libjs-leaflet)"));
   server::AddServerFlags(flags, &options.server.listen, &options.main);
@@ -80,7 +83,7 @@ int Run(int argc, char** argv) {
                options.server.csdb.empty() ? std::string("none (requests must name one)") : options.server.csdb);
   server::RouterServer& router = **server;
   absl::StatusOr<server::HttpServers> http = server::StartHttpServers(
-      options.main, 4 << 20, &metrics,
+      options.main, {"", 4 << 20, false}, &metrics,
       [&](server::HttpServer& h) {
         return server::AddRouterRoutes(h, router.InProcessChannel(), router.data(), options.http);
       },

@@ -120,6 +120,10 @@ def check_router_errors(router):
     error_body('unknown route', call(base, 'GET', '/v1/nothing'), 404, 'NOT_FOUND')
     error_body('GET of a POST route', call(base, 'GET', '/v1/plan'), 404, 'NOT_FOUND')
     error_body('bad zoom', call(base, 'GET', '/v1/network?zoom=x'), 400, 'INVALID_ARGUMENT')
+    st, config, _ = call(base, 'GET', '/v1/map-config')
+    check('map config without --map-csdb-url', st == 200 and config == {'csdb_url': ''}, f'{st} {config}')
+    _, _, hdrs = call(base, 'GET', '/v1/dataset')
+    check('no CORS on the router', 'Access-Control-Allow-Origin' not in hdrs, dict(hdrs))
     st, page, hdrs = call(base, 'GET', '/')
     check('map page', st == 200 and '/leaflet/leaflet.js' in page and 'text/html' in hdrs['Content-Type'], st)
     st, js, _ = call(base, 'GET', '/leaflet/leaflet.js')
@@ -158,6 +162,13 @@ def check_csdb(csdb):
     st, _, _ = call(base, 'DELETE', '/v1/scenarios/http', headers=auth)
     check('delete scenario', st == 200, st)
     error_body('deleted scenario', call(base, 'GET', '/v1/scenarios/http'), 404, 'NOT_FOUND')
+    # CORS, for the router's map page: a preflight, and the header on answers.
+    st, _, hdrs = call(base, 'OPTIONS', '/v1/waits', headers={'Origin': 'http://127.0.0.1:1',
+                                                              'Access-Control-Request-Method': 'POST'})
+    check('CORS preflight', st == 204 and hdrs.get('Access-Control-Allow-Origin') == '*'
+          and 'Content-Type' in hdrs.get('Access-Control-Allow-Headers', ''), (st, dict(hdrs)))
+    _, _, hdrs = call(base, 'GET', '/v1/stations/0')
+    check('CORS header on answers', hdrs.get('Access-Control-Allow-Origin') == '*', dict(hdrs))
 
 
 def openapi_routes(path):

@@ -14,9 +14,10 @@ import os
 import shutil
 import sys
 import tempfile
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from http_servers import call, start_both, work_dir  # noqa: E402
+from http_servers import TOKEN, call, start_both, work_dir  # noqa: E402
 
 CHROMIUM = shutil.which('chromium')
 CHROMEDRIVER = shutil.which('chromedriver') or ('/usr/bin/chromedriver' if os.path.exists('/usr/bin/chromedriver')
@@ -58,7 +59,21 @@ def leg_coordinates(plan):
     return out
 
 
-def run(driver, router, out_dir):
+def occupy_a_station(csdb):
+    """Reports every charge point of stations/1 charging for the next hour; returns its name."""
+    name = 'stations/1'
+    st, station, _ = call(csdb.base, 'GET', f'/v1/{name}')
+    points = len(station.get('charge_points', [])) if st == 200 else 0
+    now = time.time()
+    report = {'station': name, 'charge_points': [{'charge_point': i, 'status': 'CHARGING',
+                                                  'expected_end_time': now + 3600} for i in range(points)]}
+    st, body, _ = call(csdb.base, 'POST', '/v1/status', report, headers={'Authorization': f'Bearer {TOKEN}'})
+    if st != 200 or points == 0:
+        raise RuntimeError(f'cannot occupy {name}: {st} {body}')
+    return name
+
+
+def run(driver, router, out_dir, busy):
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
     from selenium.webdriver.support.ui import WebDriverWait
@@ -76,6 +91,15 @@ def run(driver, router, out_dir):
     status = driver.find_element(By.ID, 'status')
     check('page loads the data set', status.get_attribute('data-state') == 'ready', status.text)
     check('roads drawn (canvas)', len(driver.find_elements(By.CSS_SELECTOR, '#map canvas')) >= 1)
+    # The CSDB's waits: the occupied station waits about an hour and is drawn red, the others not.
+    waits = driver.execute_script('return window.evr.stationWaits')
+    colours = driver.execute_script(
+        'return Object.fromEntries(Object.entries(window.evr.stationMarkers).map(([n, m]) => [n, m.options.fillColor]))')
+    check('waits from the CSDB', waits and waits.get(busy, {}).get('wait', 0) > 3000, waits.get(busy) if waits else None)
+    check('the busy station is red', colours.get(busy) == '#d03020', colours.get(busy))
+    others = [n for n in waits if n != busy]
+    check('the others wait nothing', others and all(waits[n]['wait'] == 0 and waits[n]['in_service'] for n in others),
+          {n: waits[n] for n in others if waits[n]['wait']})
     # A small battery, so that the trip across the data set needs a charging stop.
     for field, value in (('battery', '8'), ('soc', '0.3')):
         el = driver.find_element(By.ID, field)
@@ -141,11 +165,12 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     work = work_dir('evr_http_browser_')
     profile = tempfile.mkdtemp(prefix='evr_chromium_')
-    router, csdb = start_both(router_server, csdb_server, dataset, work, web_dir=web_dir)
+    router, csdb = start_both(router_server, csdb_server, dataset, work, web_dir=web_dir, map_csdb=True)
     driver = None
     try:
         driver = browser(profile)
-        failures = run(driver, router, out_dir)
+        busy = occupy_a_station(csdb)
+        failures = run(driver, router, out_dir, busy)
     finally:
         if driver:
             driver.quit()

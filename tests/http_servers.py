@@ -67,13 +67,15 @@ class Server:
             return -9
 
 
-def start_both(router_server, csdb_server, dataset, work, web_dir=None):
+def start_both(router_server, csdb_server, dataset, work, web_dir=None, map_csdb=False):
     # The CSDB also serves /metrics alone on a port of its own (--metrics-listen).
     csdb = Server('csdb', [csdb_server, '--store', 'none', '--dataset', dataset, '--token', TOKEN], work,
                   metrics_listen=True)
     router_argv = [router_server, '--dataset', dataset, '--csdb', f'127.0.0.1:{csdb.grpc_port}', '--threads', '2']
     if web_dir:
         router_argv += ['--web-dir', web_dir]
+    if map_csdb:  # the map page colours stations by the CSDB's waits
+        router_argv += ['--map-csdb-url', csdb.base]
     try:
         router = Server('router', router_argv, work)
     except Exception:

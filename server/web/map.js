@@ -1,10 +1,11 @@
 // evroute's map page: the data set's roads as the base layer (GET /v1/network, simplified for
-// the zoom), its stations as markers (GET /v1/dataset), and a plan between two clicked points
-// (POST /v1/plan) drawn leg by leg with its stops. window.evr holds the last request and answer
+// the zoom), its stations as markers (GET /v1/dataset) coloured by power or, when the router
+// names the CSDB's HTTP API (GET /v1/map-config), by the CSDB's wait now (POST /v1/waits there),
+// and a plan between two clicked points (POST /v1/plan) drawn leg by leg with its stops. window.evr holds the last request and answer
 // for the browser test, which compares them with its own /v1/plan call.
 'use strict';
 
-const evr = { lastRequest: null, lastResponse: null, legLayers: [], picks: [] };
+const evr = { lastRequest: null, lastResponse: null, legLayers: [], picks: [], stationMarkers: {}, stationWaits: {} };
 window.evr = evr;
 
 const map = L.map('map', { preferCanvas: false, zoomControl: true });
@@ -59,12 +60,45 @@ async function loadDataset() {
       `${info.stations} stations, ${Math.round(info.total_length_km)} km of roads (${info.fingerprint})`;
   map.fitBounds([[info.bbox_min.lat, info.bbox_min.lng], [info.bbox_max.lat, info.bbox_max.lng]]);
   for (const s of info.station_list || []) {
-    L.circleMarker([s.location.lat, s.location.lng], {
+    evr.stationMarkers[s.name] = L.circleMarker([s.location.lat, s.location.lng], {
       renderer: canvas, radius: 3, weight: 1, color: '#234', fillColor: stationColour(s.max_power_kw || 0),
       fillOpacity: 0.9,
     }).bindTooltip(`${s.name}: ${s.charge_points || 0} points, ${s.max_power_kw || 0} kW`).addTo(stations);
   }
   await loadRoads();
+  const config = await getJson('/v1/map-config');
+  if (config.csdb_url) {
+    evr.csdbUrl = config.csdb_url;
+    await loadWaits().catch((e) => {
+      document.getElementById('dataset').textContent += ` (no waits from the CSDB: ${e.message})`;
+    });
+    setInterval(() => loadWaits().catch(() => {}), 60000);
+  }
+}
+
+// Grey: no charge point in service; yellow: a wait under 10 min; red: longer.
+function waitColour(estimate) {
+  if (!estimate.in_service) return '#888';
+  if ((estimate.wait || 0) >= 600) return '#d03020';
+  return (estimate.wait || 0) > 0 ? '#f0c000' : null;
+}
+
+// The CSDB's wait at every station for an arrival now, in one call.
+async function loadWaits() {
+  const names = Object.keys(evr.stationMarkers);
+  const now = Date.now() / 1000;
+  const resp = await getJson(`${evr.csdbUrl}/v1/waits`, {
+    method: 'POST', headers: { 'Content-Type': 'application/json' },
+    body: JSON.stringify({ queries: names.map((station) => ({ station, arrival_time: now })) }),
+  });
+  (resp.estimates || []).forEach((e, i) => {
+    const marker = evr.stationMarkers[names[i]];
+    evr.stationWaits[names[i]] = { wait: e.wait || 0, in_service: !!e.in_service };
+    const colour = waitColour(e);
+    if (colour) marker.setStyle({ fillColor: colour, radius: 5 });
+    marker.setTooltipContent(`${marker.getTooltip().getContent().split(' | ')[0]} | ` +
+                             (e.in_service ? `wait now ${minutes(e.wait || 0)}` : 'not in service'));
+  });
 }
 
 // "49.4,8.7" or "stations/12" -> a Waypoint message; null if neither.

@@ -47,6 +47,7 @@ services:
       - csdb-store:/var/lib/evroute
     ports:
       - "${EVR_CSDB_PUBLISH:-127.0.0.1:50052}:50052"
+      - "${EVR_CSDB_HTTP_PUBLISH:-127.0.0.1:8081}:8081"
     restart: unless-stopped
     stop_grace_period: 20s
 
@@ -63,6 +64,8 @@ services:
       <<: *evr-log
       EVR_CSDB: csdb:50052
       EVR_THREADS: ${EVR_ROUTER_THREADS:-2}
+      # The map page's browser asks the CSDB for waits at its published HTTP port.
+      EVR_MAP_CSDB_URL: ${EVR_MAP_CSDB_URL:-http://127.0.0.1:8081}
     volumes:
       - dataset:/data:ro
     restart: unless-stopped
@@ -77,6 +80,7 @@ services:
       EVR_UPSTREAM: router:50051
     ports:
       - "${EVR_ROUTER_PUBLISH:-127.0.0.1:50051}:50051"
+      - "${EVR_ROUTER_HTTP_PUBLISH:-127.0.0.1:8080}:8080"
     restart: unless-stopped
 
   # A small day of the fleet against the entry and the CSDB (only with `run fleet` or

@@ -12,7 +12,7 @@ ARG BASE_IMAGE=debian:bookworm-slim
 FROM ${BASE_IMAGE} AS build
 # scripts/setup is the one place the package list is kept (a developer's machine uses it too).
 COPY scripts/setup /usr/local/sbin/evr-setup
-RUN apt-get update && /usr/local/sbin/evr-setup && rm -rf /var/lib/apt/lists/*
+RUN apt-get update && EVR_SETUP_NO_BROWSER=1 /usr/local/sbin/evr-setup && rm -rf /var/lib/apt/lists/*
 ARG EVR_JOBS=2
 ENV CCACHE_DIR=/ccache
 WORKDIR /src
@@ -46,6 +46,7 @@ RUN apt-get update \
  && apt-get install -y --no-install-recommends tini \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libc-ares2 libre2-9 libssl3 \
       libspdlog1.10 libfmt9 libsqlite3-0 libxxhash0 zlib1g libbz2-1.0 libexpat1 \
+      libcpp-httplib0.11 libbrotli1 libprometheus-cpp-core1.0 \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --gid 10001 evr \
  && useradd --uid 10001 --gid evr --home-dir /var/lib/evroute --shell /usr/sbin/nologin evr \
@@ -60,13 +61,15 @@ USER evr
 WORKDIR /var/lib/evroute
 # docker/entrypoint.sh turns these into csdb-server's flags; flags after the image name win.
 # The stations come from the data set (EVR_DATASET), or from a register or CSV (EVR_STATIONS).
+# HTTP/JSON and /metrics are on in the image, on port 8081 (EVR_HTTP_LISTEN= turns them off).
 ENV EVR_LISTEN=0.0.0.0:50052 \
+    EVR_HTTP_LISTEN=0.0.0.0:8081 \
     EVR_DATASET=/data/dataset.evr \
     EVR_STORE=/var/lib/evroute/csdb.db
 # The store is SQLite in WAL mode: the database and its -wal and -shm files must stay together,
 # so the whole directory is the volume.
 VOLUME ["/var/lib/evroute"]
-EXPOSE 50052
+EXPOSE 50052 8081
 HEALTHCHECK --interval=5s --timeout=5s --start-period=30s --retries=3 \
   CMD evr-health "127.0.0.1:${EVR_LISTEN##*:}" --service evr.csdb.v1.Csdb --timeout-ms 4000 --quiet || exit 1
 # tini is PID 1: it forwards SIGTERM to the server (which drains, closes the store and exits 0).

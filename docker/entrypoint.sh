@@ -21,7 +21,9 @@ case $cmd in
   router-server)
     set -- --listen "${EVR_LISTEN:-0.0.0.0:50051}" --dataset "${EVR_DATASET:-/data/dataset.evr}" \
       ${EVR_CSDB:+--csdb "$EVR_CSDB"} ${EVR_THREADS:+--threads "$EVR_THREADS"} \
-      ${EVR_DRAIN_S:+--drain-s "$EVR_DRAIN_S"} ${EVR_LOG_LEVEL:+--log-level "$EVR_LOG_LEVEL"} "$@"
+      ${EVR_DRAIN_S:+--drain-s "$EVR_DRAIN_S"} ${EVR_LOG_LEVEL:+--log-level "$EVR_LOG_LEVEL"} \
+      ${EVR_HTTP_LISTEN:+--http-listen "$EVR_HTTP_LISTEN"} --web-dir "${EVR_WEB_DIR:-/usr/share/evroute/web}" \
+      ${EVR_MAP_CSDB_URL:+--map-csdb-url "$EVR_MAP_CSDB_URL"} "$@"
     ;;
   csdb-server)
     # csdb-server wants exactly one station source: the data set's stations unless EVR_STATIONS
@@ -35,7 +37,7 @@ case $cmd in
     set -- --listen "${EVR_LISTEN:-0.0.0.0:50052}" --store "${EVR_STORE:-/var/lib/evroute/csdb.db}" \
       $source ${EVR_STATION_TYPE:+--station-type "$EVR_STATION_TYPE"} ${EVR_TOKEN:+--token "$EVR_TOKEN"} \
       ${EVR_SYNC:+--sync "$EVR_SYNC"} ${EVR_DRAIN_S:+--drain-s "$EVR_DRAIN_S"} \
-      ${EVR_LOG_LEVEL:+--log-level "$EVR_LOG_LEVEL"} "$@"
+      ${EVR_LOG_LEVEL:+--log-level "$EVR_LOG_LEVEL"} ${EVR_HTTP_LISTEN:+--http-listen "$EVR_HTTP_LISTEN"} "$@"
     ;;
   evr-fleet)
     # The fleet writes to the CSDB, so it needs the CSDB's token when the CSDB has one.

@@ -16,7 +16,7 @@ ARG BASE_IMAGE=debian:bookworm-slim
 FROM ${BASE_IMAGE} AS build
 # scripts/setup is the one place the package list is kept (a developer's machine uses it too).
 COPY scripts/setup /usr/local/sbin/evr-setup
-RUN apt-get update && /usr/local/sbin/evr-setup && rm -rf /var/lib/apt/lists/*
+RUN apt-get update && EVR_SETUP_NO_BROWSER=1 /usr/local/sbin/evr-setup && rm -rf /var/lib/apt/lists/*
 ARG EVR_JOBS=2
 ENV CCACHE_DIR=/ccache
 WORKDIR /src
@@ -50,11 +50,15 @@ RUN apt-get update \
  && apt-get install -y --no-install-recommends tini \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libc-ares2 libre2-9 libssl3 \
       libspdlog1.10 libfmt9 libsqlite3-0 libxxhash0 zlib1g libbz2-1.0 libexpat1 \
+      libcpp-httplib0.11 libbrotli1 libprometheus-cpp-core1.0 \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --gid 10001 evr \
  && useradd --uid 10001 --gid evr --home-dir /var/lib/evroute --shell /usr/sbin/nologin evr \
  && install -d -o evr -g evr /data /var/lib/evroute
 
+# The map page (GET / with HTTP on): its files and Leaflet, which the router serves itself.
+RUN apt-get update && apt-get install -y --no-install-recommends libjs-leaflet && rm -rf /var/lib/apt/lists/*
+COPY server/web /usr/share/evroute/web
 COPY --from=build /opt/evroute/bin/ /usr/local/bin/
 COPY docker/entrypoint.sh /usr/local/bin/evr-entrypoint
 # A library missing from the list above fails the build here, not at a user's first start.
@@ -63,11 +67,14 @@ RUN ! ldd /usr/local/bin/* 2>/dev/null | grep 'not found'
 USER evr
 WORKDIR /var/lib/evroute
 # docker/entrypoint.sh turns these into router-server's flags; flags after the image name win.
+# HTTP/JSON, /metrics and the map page are on in the image, on port 8080 (EVR_HTTP_LISTEN= turns
+# them off).
 ENV EVR_LISTEN=0.0.0.0:50051 \
+    EVR_HTTP_LISTEN=0.0.0.0:8080 \
     EVR_DATASET=/data/dataset.evr
 # The data set: written by evr-prepare (the compose file's `prepare`), read by the servers.
 VOLUME ["/data"]
-EXPOSE 50051
+EXPOSE 50051 8080
 # NOT_SERVING while starting (the station matrix is built first) and while draining after
 # SIGTERM, so a balancer stops sending calls before the process goes away.
 HEALTHCHECK --interval=5s --timeout=5s --start-period=120s --retries=3 \

@@ -171,6 +171,16 @@ docker run --rm --network host --entrypoint evr-health evroute/router "127.0.0.1
   --service evr.router.v1.Router >/dev/null || die "routers not reachable on the published port $lb_port"
 say "published ports: csdb 127.0.0.1:$csdb_port, lb 127.0.0.1:$lb_port"
 
+# HTTP/JSON through lb's published HTTP port (from the host, with curl): one plan, and /metrics.
+lb_http_port=$(compose port lb 8080 | sed 's/.*://')
+[[ $lb_http_port =~ ^[0-9]+$ ]] || die "lb's published HTTP port not found"
+curl -sf -X POST "http://127.0.0.1:$lb_http_port/v1/plan" -H 'Content-Type: application/json' \
+  -d '{"origin": {"location": {"lat": 49.51, "lng": 8.70}}, "destination": {"location": {"lat": 49.33, "lng": 8.68}},
+       "vehicle": {"preset": "generic-20kwh", "initial_soc": 0.12}}' | grep -q '"totals"' ||
+  die "POST /v1/plan through lb"
+curl -sf "http://127.0.0.1:$lb_http_port/metrics" | grep -q '^evr_http_requests_total{' || die "GET /metrics through lb"
+say "HTTP through lb 127.0.0.1:$lb_http_port: /v1/plan answers a plan, /metrics counts it"
+
 # nginx spreads calls over the replicas: its access log names the upstream of each call.
 upstreams_used() {  # upstreams_used [SINCE]: how many replicas served calls (since SINCE, epoch s)
   docker logs ${1:+--since "$1"} "$lb_id" 2>/dev/null | grep -o 'upstream=[0-9.]*:50051' | sort -u | wc -l

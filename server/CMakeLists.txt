@@ -20,7 +20,7 @@ evr_set_warnings(evr_server_metrics)
 add_library(evr_http_server STATIC http_server.cc)
 target_include_directories(evr_http_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evr_http_server PUBLIC evr_server_metrics evr_server_main evr_proto gRPC::grpc++ absl::status absl::statusor
-                      PRIVATE PkgConfig::CPP_HTTPLIB spdlog::spdlog fmt::fmt absl::strings)
+                      PRIVATE PkgConfig::CPP_HTTPLIB spdlog::spdlog fmt::fmt absl::strings absl::flat_hash_set)
 evr_set_warnings(evr_http_server)
 
 # --- CSDB ---------------------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <httplib.h>
 
+#include "absl/container/flat_hash_set.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
@@ -206,7 +207,10 @@ absl::StatusOr<std::unique_ptr<HttpServer>> HttpServer::Bind(Options options, Me
                                     : "the request could not be read";
     const HttpResponse out = ErrorResponse(res.status, code, message);
     res.set_content(out.body, out.content_type);
-    srv->metrics_->RecordRequest(req.method, "unrouted", res.status, 0);
+    // The method is the client's word: only the known ones become label values.
+    static const absl::flat_hash_set<std::string> kMethods = {"GET",    "HEAD",    "POST", "PUT",
+                                                              "DELETE", "OPTIONS", "PATCH"};
+    srv->metrics_->RecordRequest(kMethods.contains(req.method) ? req.method : "other", "unrouted", res.status, 0);
   });
   if (port == 0) {
     port = http.bind_to_any_port(host);

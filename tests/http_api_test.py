@@ -119,6 +119,8 @@ def check_router_errors(router):
     error_body('empty plan request', call(base, 'POST', '/v1/plan', raw=b''), 400, 'INVALID_ARGUMENT')
     error_body('unknown route', call(base, 'GET', '/v1/nothing'), 404, 'NOT_FOUND')
     error_body('GET of a POST route', call(base, 'GET', '/v1/plan'), 404, 'NOT_FOUND')
+    st, body, _ = call(base, 'BREW', '/v1/plan')
+    check('unknown HTTP method', st >= 400 and isinstance(body, dict) and body.get('code'), f'{st} {body}')
     error_body('bad zoom', call(base, 'GET', '/v1/network?zoom=x'), 400, 'INVALID_ARGUMENT')
     st, config, _ = call(base, 'GET', '/v1/map-config')
     check('map config without --map-csdb-url', st == 200 and config == {'csdb_url': ''}, f'{st} {config}')
@@ -250,6 +252,7 @@ def check_metrics(router, csdb, info):
         check(f'{server.name}: in flight is this scrape', metric(m, 'evr_http_requests_in_flight') == 1,
               metric(m, 'evr_http_requests_in_flight'))
         check(f'{server.name}: 404s counted', metric(m, 'evr_http_requests_total', code='404') >= 1)
+        check(f'{server.name}: no label value from a client\'s method', 'BREW' not in text)
         if server is router:
             plans = metric(m, 'evr_http_requests_total', method='POST', path='/v1/plan', code='200')
             check('router: plans counted', plans == 2, plans)

@@ -12,8 +12,11 @@
 #include "router/tools/absl_fmt.h"
 #include "router/tools/flags.h"
 #include "router/tools/token_flags.h"
+#include "server/csdb_http.h"
 #include "server/csdb_server.h"
 #include "server/csdb_stations.h"
+#include "server/http_server.h"
+#include "server/metrics.h"
 #include "server/server_main.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
@@ -25,7 +28,8 @@ constexpr char kUsage[] = R"(usage:
   csdb-server --listen ADDR --store PATH (--dataset FILE | --stations FILE)
               [--station-type fast|normal|all] [--token-file FILE [--protect-vehicle-reads]] [--tls-cert FILE --tls-key FILE]
               [--sync full|normal] [--drain-s S] [--port-file FILE]
-              [--log-level debug|info|warn|error]
+              [--log-level debug|info|warn|error] [--http-listen ADDR [--http-port-file FILE]]
+              [--metrics-listen ADDR [--metrics-port-file FILE]]
 
 --store PATH is a SQLite file (created if absent) or "none" for memory only.
 --dataset reads the stations of an evr-prepare data set; --stations a BNetzA register or
@@ -33,6 +37,9 @@ id,name,lat,lon,points,kw CSV. Station i of the source is "stations/i".
 Writes need the bearer token of --token-file FILE or $EVR_TOKEN when one is set (--token T works
 too, but shows the token in the process list, with a warning).
 --listen 127.0.0.1:0 picks a free port; --port-file writes the port there once serving.
+--http-listen also serves the API as HTTP/JSON (POST /v1/waits, GET /v1/stations/{id}, ...; writes
+need the same bearer token) and Prometheus metrics (GET /metrics), off by default;
+--metrics-listen serves GET /metrics alone.
 )";
 
 struct Options {
@@ -125,6 +132,8 @@ int Run(int argc, char** argv) {
   spdlog::info("store {}: {} scenarios restored in {:.1f} ms", o.store, db.ListScenarios().size(),
                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - restore_start).count());
 
+  server::Metrics metrics("csdb");
+  o.server.metrics = &metrics;
   absl::StatusOr<std::unique_ptr<server::CsdbServer>> server = server::CsdbServer::Start(&db, o.server);
   if (!server.ok()) {
     spdlog::error("{}", server.status().message());
@@ -134,8 +143,22 @@ int Run(int argc, char** argv) {
                o.server.token.empty() ? "" : ", writes need a bearer token",
                o.server.tls_cert_file.empty() ? "" : ", TLS");
 
-  server::ServeUntilSignal(o.main, signals, (*server)->port(),
-                           [&](std::chrono::milliseconds drain) { (*server)->Shutdown(drain); });
+  server::CsdbServer& csdb = **server;
+  absl::StatusOr<server::HttpServers> http = server::StartHttpServers(
+      o.main, {"", 16 << 20, /*cors=*/true}, &metrics,
+      [&](server::HttpServer& h) {
+        server::AddCsdbRoutes(h, csdb.InProcessChannel());
+        return absl::OkStatus();
+      },
+      server::AddCsdbGauges(metrics, db));
+  if (!http.ok()) {
+    spdlog::error("{}", http.status().message());
+    return 1;
+  }
+  server::ServeUntilSignal(o.main, signals, csdb.port(), [&](std::chrono::milliseconds drain) {
+    http->Stop();  // first: its calls go through gRPC, which must still serve them while they drain
+    csdb.Shutdown(drain);
+  });
   if (store) {
     if (absl::Status s = store->Close(); !s.ok()) {
       spdlog::error("closing the store: {}", s.message());

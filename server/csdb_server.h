@@ -10,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "csdb/database.h"
 #include "server/csdb_service.h"
+#include "server/metrics.h"
 
 namespace evr::server {
 
@@ -18,6 +19,7 @@ struct CsdbServerOptions {
   std::string token;                        // bearer token for write methods
   std::string tls_cert_file, tls_key_file;  // both set: TLS, else plaintext
   bool protect_vehicle_reads = false;       // with a token: ListVehicleStops and Watch need it too
+  Metrics* metrics = nullptr;               // counts every call when set; must outlive the server
 };
 
 // A running csdb gRPC server: the Csdb service, grpc.health.v1 and server reflection.
@@ -27,6 +29,13 @@ class CsdbServer {
   ~CsdbServer();
 
   int port() const { return port_; }
+  // A channel to the services without a socket (the HTTP routes' way in), without the default
+  // 4 MB limit on answers: a plan's geometry across a country may be larger.
+  std::shared_ptr<grpc::Channel> InProcessChannel() {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(-1);
+    return server_->InProcessChannel(args);
+  }
   // Health NOT_SERVING, Watch streams ended, in-flight calls drained until `drain` has passed.
   void Shutdown(std::chrono::milliseconds drain);
 

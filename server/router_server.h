@@ -11,6 +11,7 @@
 #include "absl/status/statusor.h"
 #include "router/search/routing_data.h"
 #include "router/storage/dataset.h"
+#include "server/metrics.h"
 #include "server/router_service.h"
 
 namespace evr::server {
@@ -21,6 +22,7 @@ struct RouterServerOptions {
   std::string csdb;                        // default CSDB address; empty: none
   std::vector<std::string> csdb_allow;     // further CSDB addresses requests may name
   int threads = 0;                         // search workers; 0: one per core
+  Metrics* metrics = nullptr;              // counts every call when set; must outlive the server
 };
 
 // A running router gRPC server over one mapped data set: the Router service, grpc.health.v1 and
@@ -31,6 +33,13 @@ class RouterServer {
   ~RouterServer();
 
   int port() const { return port_; }
+  // A channel to the services without a socket (the HTTP routes' way in), without the default
+  // 4 MB limit on answers: a plan's geometry across a country may be larger.
+  std::shared_ptr<grpc::Channel> InProcessChannel() {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(-1);
+    return server_->InProcessChannel(args);
+  }
   RouterService& service() { return *service_; }
   const RoutingData& data() const { return data_; }
   const DataSet& dataset() const { return *dataset_; }

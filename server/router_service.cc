@@ -11,8 +11,10 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "router/export/route_geometry.h"
+#include "router/model/energy_model.h"
 #include "router/model/vehicle.h"
 #include "router/network/network_summary.h"
 #include "router/planner/planner.h"
@@ -200,7 +202,16 @@ absl::Status CheckVehicleRanges(const routerpb::Vehicle& v) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v) {
+void SetCoefficients(const PaperEnergyModel& m, routerpb::EnergyCoefficients* out) {
+  out->set_constant_kwh_per_km(m.coefficients().constant_kwh_per_km);
+  out->set_drag_divisor(m.coefficients().drag_divisor);
+  out->set_speed_numerator(m.coefficients().speed_numerator);
+}
+
+// The car of the request. Its energies come from the data set's precomputed arcs, Pareto sets
+// and CHs, which evr-prepare computed with `dataset_energy`: coefficients that differ from those
+// would be silently ignored, so they are INVALID_ARGUMENT; equal ones are accepted.
+absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v, const PaperEnergyModel& dataset_energy) {
   if (absl::Status s = CheckVehicleRanges(v); !s.ok()) return s;
   Vehicle car;
   if (!v.preset().empty()) {
@@ -230,15 +241,25 @@ absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v) {
       return absl::InvalidArgumentError(absl::StrCat("unknown vehicle.protocol ", static_cast<int>(v.protocol())));
   }
   if (v.has_energy()) {
-    PaperEnergyModel::Coefficients c = car.energy_model.coefficients();
+    PaperEnergyModel::Coefficients c = dataset_energy.coefficients();  // unset fields: the data set's
     if (v.energy().has_constant_kwh_per_km()) c.constant_kwh_per_km = v.energy().constant_kwh_per_km();
     if (v.energy().has_drag_divisor()) c.drag_divisor = v.energy().drag_divisor();
     if (v.energy().has_speed_numerator()) c.speed_numerator = v.energy().speed_numerator();
     car.energy_model = PaperEnergyModel(c);
+  } else {
+    car.energy_model = dataset_energy;
   }
   if (absl::Status s = ValidateVehicle(car); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("vehicle: ", s.message()));
   }
+  if (!SameEnergyModel(car.energy_model, dataset_energy)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "vehicle.energy asks for ", car.energy_model.Describe(), ", but this data set's precomputed energies use ",
+        dataset_energy.Describe(),
+        " (constant_kwh_per_km, drag_divisor, speed_numerator as recorded by evr-prepare); leave vehicle.energy "
+        "unset or give these coefficients"));
+  }
+  car.energy_model = dataset_energy;
   return car;
 }
 
@@ -281,7 +302,8 @@ absl::Status ApplyStationFilter(const routerpb::StationFilter& filter, const Roa
 // The planner's request from the call's, between the resolved origin and destination; the first
 // invalid field's error otherwise (in the order of the checks below).
 absl::StatusOr<PlanRequest> ToPlanRequest(const routerpb::PlanChargingRouteRequest& req, const RoadNetworkView& net,
-                                          const Resolved& from, const Resolved& to) {
+                                          const PaperEnergyModel& dataset_energy, const Resolved& from,
+                                          const Resolved& to) {
   PlanRequest plan_req;
   plan_req.origin = from.node;
   plan_req.origin_station = from.station;
@@ -291,7 +313,7 @@ absl::StatusOr<PlanRequest> ToPlanRequest(const routerpb::PlanChargingRouteReque
     if (absl::Status s = CheckEpoch(req.departure_time(), "departure_time (0: now)"); !s.ok()) return s;
   }
   plan_req.departure_s = req.departure_time() == 0 ? WallClockSeconds() : req.departure_time();
-  absl::StatusOr<Vehicle> car = ToVehicle(req.vehicle());
+  absl::StatusOr<Vehicle> car = ToVehicle(req.vehicle(), dataset_energy);
   if (!car.ok()) return car.status();
   plan_req.vehicle = *std::move(car);
   absl::StatusOr<Strategy> strategy = ToStrategy(req.strategy());
@@ -357,6 +379,21 @@ absl::Status FillPlan(const RoutingData& data, const Plan& plan, const Vehicle& 
   return absl::OkStatus();
 }
 
+// The energy model the data set's "meta" section records ("energy model: B(v) = ..."), which
+// evr-prepare computed every arc's energy with; the paper's when the data set records none
+// (evr-prepare has never used another).
+PaperEnergyModel DataSetEnergyModel(const DataSet& dataset) {
+  absl::StatusOr<absl::string_view> meta = dataset.GetText("meta");
+  if (!meta.ok()) return PaperEnergyModel();
+  for (absl::string_view line : absl::StrSplit(*meta, '\n')) {
+    if (absl::ConsumePrefix(&line, "energy model: ")) {
+      absl::StatusOr<PaperEnergyModel> m = ParsePaperEnergyModel(line);
+      if (m.ok()) return *m;
+    }
+  }
+  return PaperEnergyModel();
+}
+
 }  // namespace
 
 // The per-thread query objects of one worker.
@@ -384,7 +421,11 @@ class RouterService::Call final : public grpc::ServerUnaryReactor {
 };
 
 RouterService::RouterService(const DataSet& dataset, const RoutingData& data, Options options)
-    : dataset_(dataset), data_(data), options_(std::move(options)), snapper_(data.network) {
+    : dataset_(dataset),
+      data_(data),
+      options_(std::move(options)),
+      snapper_(data.network),
+      energy_(DataSetEnergyModel(dataset)) {
   const RoadNetworkView& net = data_.network;
   const NetworkFigures figures = ComputeFigures(net);
   info_.set_path(options_.dataset_path);
@@ -404,6 +445,7 @@ RouterService::RouterService(const DataSet& dataset, const RoutingData& data, Op
   info_.set_station_sets_budget_kwh(Kwh(StationSetsBudget(data_)));
   for (const std::string& name : VehiclePresetNames()) info_.add_vehicle_presets(name);
   info_.set_total_length_km(figures.km_total);
+  SetCoefficients(energy_, info_.mutable_energy_model());
   for (uint32_t s = 0; s < net.station_count(); ++s) {
     routerpb::StationInfo* st = station_list_.Add();
     st->set_name(StationName(s));
@@ -612,7 +654,7 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
   if (!from.ok()) return fail(from.status());
   absl::StatusOr<Resolved> to = Resolve(net, snapper_, req->destination(), *snap_m, "destination");
   if (!to.ok()) return fail(to.status());
-  absl::StatusOr<PlanRequest> plan_req = ToPlanRequest(*req, net, *from, *to);
+  absl::StatusOr<PlanRequest> plan_req = ToPlanRequest(*req, net, energy_, *from, *to);
   if (!plan_req.ok()) return fail(plan_req.status());
   std::shared_ptr<csdb::v1::Csdb::Stub> stub;
   CsdbOracle::Options oracle_options;

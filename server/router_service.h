@@ -17,6 +17,7 @@
 
 #include "absl/status/status.h"
 #include "proto/router.grpc.pb.h"
+#include "router/model/energy_model.h"
 #include "router/network/node_snap.h"
 #include "router/planner/planner.h"
 #include "router/planner/station_distances.h"
@@ -86,6 +87,7 @@ class RouterService final : public routerpb::Router::CallbackService {
   const RoutingData& data_;
   Options options_;
   NodeSnapper snapper_;
+  PaperEnergyModel energy_;                            // the data set's B(v), which its precomputed energies follow
   std::shared_ptr<const StationDistances> distances_;  // shared by every worker's Planner
   routerpb::DatasetInfo info_;                         // without the station list
   google::protobuf::RepeatedPtrField<routerpb::StationInfo> station_list_;

@@ -3,6 +3,9 @@
 
 #include <string>
 
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
 namespace evr {
 
 // Energy a vehicle needs per km at a constant speed. An interface so that searches and the
@@ -35,6 +38,14 @@ class PaperEnergyModel final : public EnergyModel {
  private:
   Coefficients c_;
 };
+
+// The model that PaperEnergyModel::Describe() wrote as `text` ("B(v) = 0.05 + v^2/90000 + 2/v
+// kWh/km", as a data set's "energy model:" meta line records it); InvalidArgument otherwise.
+// Describe() keeps 6 significant digits, so the coefficients are those, rounded.
+absl::StatusOr<PaperEnergyModel> ParsePaperEnergyModel(absl::string_view text);
+
+// Whether `a` and `b` are the same model to the 6 significant digits Describe() records.
+bool SameEnergyModel(const PaperEnergyModel& a, const PaperEnergyModel& b);
 
 }  // namespace evr
 

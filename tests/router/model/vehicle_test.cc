@@ -8,6 +8,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "absl/status/statusor.h"
+#include "router/model/energy_model.h"
+
 namespace evr {
 namespace {
 
@@ -129,6 +132,30 @@ TEST_CASE("Vehicle: generic cars, protocols, energy helpers", "[vehicle]") {
   const absl::StatusOr<ChargingProtocol> bad = ParseChargingProtocol("cv");
   CHECK(bad.status().code() == absl::StatusCode::kInvalidArgument);
   CHECK(Message(bad.status()).find("'cv'") != std::string::npos);
+}
+
+TEST_CASE("Energy model: Describe() and ParsePaperEnergyModel round-trip", "[vehicle]") {
+  const PaperEnergyModel paper;
+  CHECK(paper.Describe() == "B(v) = 0.05 + v^2/90000 + 2/v kWh/km");
+  absl::StatusOr<PaperEnergyModel> parsed = ParsePaperEnergyModel(paper.Describe());
+  REQUIRE(parsed.ok());
+  CHECK(parsed->coefficients().constant_kwh_per_km == 0.05);
+  CHECK(parsed->coefficients().drag_divisor == 90000);
+  CHECK(parsed->coefficients().speed_numerator == 2);
+  CHECK(SameEnergyModel(*parsed, paper));
+
+  const PaperEnergyModel other(PaperEnergyModel::Coefficients{0.0712345678, 123456.789, 1.5});
+  parsed = ParsePaperEnergyModel(other.Describe());
+  REQUIRE(parsed.ok());
+  CHECK(SameEnergyModel(*parsed, other));  // equal to the 6 digits recorded
+  CHECK_FALSE(SameEnergyModel(*parsed, paper));
+  CHECK_FALSE(SameEnergyModel(paper, PaperEnergyModel(PaperEnergyModel::Coefficients{0.05, 90000, 2.001})));
+
+  for (const char* bad : {"", "B(v) = 0.05 + v^2/90000 kWh/km", "B(v) = x + v^2/90000 + 2/v kWh/km",
+                          "B(v) = 0.05 + v^3/90000 + 2/v kWh/km", "0.05 + v^2/90000 + 2/v"}) {
+    CAPTURE(bad);
+    CHECK(ParsePaperEnergyModel(bad).status().code() == absl::StatusCode::kInvalidArgument);
+  }
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ namespace {
 
 constexpr char kUsage[] = R"(usage:
   router-server --dataset FILE [--listen ADDR] [--csdb ADDR] [--csdb-allow ADDR,...] [--threads N]
+                [--max-queue N]
                 [--drain-s S] [--port-file FILE] [--log-level debug|info|warn|error]
                 [--http-listen ADDR [--http-port-file FILE] [--web-dir DIR] [--leaflet-dir DIR]
                  [--map-csdb-url URL]]
@@ -31,7 +32,9 @@ constexpr char kUsage[] = R"(usage:
 --listen defaults to 127.0.0.1:50051; 127.0.0.1:0 picks a free port (--port-file writes it
 there once serving). --csdb is the CSDB plans ask for waits; a request may name another only if
 it is on --csdb-allow (any other csdb.address is PERMISSION_DENIED: the router dials nothing else).
---threads is the number of searches run at once (default: one per core); more calls queue.
+--threads is the number of searches run at once (default: one per core); more calls queue, up to
+--max-queue (default 256; 0: no limit), and a plan or Pareto call beyond that is RESOURCE_EXHAUSTED
+at once, so that a burst cannot hold every queued call past its deadline.
 SIGTERM/SIGINT: health NOT_SERVING, in-flight calls drain for up to --drain-s (default 5) s.
 --http-listen also serves the API as HTTP/JSON (POST /v1/plan, POST /v1/pareto, GET /v1/dataset),
 Prometheus metrics (GET /metrics) and the map page (GET /), off by default; --metrics-listen
@@ -64,6 +67,13 @@ int Run(int argc, char** argv) {
     }
     return absl::OkStatus();
   });
+  flags.Value("--max-queue", "N", "searches that may wait for a worker; beyond, RESOURCE_EXHAUSTED (default 256)",
+              [&](const std::string& v) {
+                if (!IntIn(&options.server.max_queue, 0, 1'000'000)(v).ok()) {
+                  return absl::InvalidArgumentError("must be a number in [0, 1000000]");
+                }
+                return absl::OkStatus();
+              });
   flags.String("--web-dir", "DIR", &options.http.web_dir,
                absl::StrCat("the map page's files (default ", options.http.web_dir, ")"));
   flags.String("--map-csdb-url", "URL", &options.http.map_csdb_url,

@@ -32,7 +32,7 @@ absl::StatusOr<std::unique_ptr<RouterServer>> RouterServer::Start(const RouterSe
   s->data_ = *std::move(data);
   s->service_ = std::make_unique<RouterService>(
       *s->dataset_, s->data_,
-      RouterService::Options{options.dataset, options.csdb, options.csdb_allow, options.threads});
+      RouterService::Options{options.dataset, options.csdb, options.csdb_allow, options.threads, options.max_queue});
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;

@@ -22,7 +22,9 @@ struct RouterServerOptions {
   std::string csdb;                        // default CSDB address; empty: none
   std::vector<std::string> csdb_allow;     // further CSDB addresses requests may name
   int threads = 0;                         // search workers; 0: one per core
-  Metrics* metrics = nullptr;              // counts every call when set; must outlive the server
+  // Searches that may wait for a worker; beyond, calls are RESOURCE_EXHAUSTED. 0: no limit.
+  int max_queue = RouterService::kDefaultMaxQueue;
+  Metrics* metrics = nullptr;  // counts every call when set; must outlive the server
 };
 
 // A running router gRPC server over one mapped data set: the Router service, grpc.health.v1 and

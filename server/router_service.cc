@@ -473,12 +473,21 @@ void RouterService::Shutdown() {
   for (std::thread& t : workers_) t.join();
 }
 
-void RouterService::Submit(Job job) {
+bool RouterService::Submit(Job job) {
   {
     std::lock_guard<std::mutex> lock(mu_);
+    if (options_.max_queue > 0 && queue_.size() >= static_cast<size_t>(options_.max_queue)) return false;
     queue_.push_back(std::move(job));
   }
   cv_.notify_one();
+  return true;
+}
+
+grpc::Status RouterService::Overloaded() {
+  rejected_.fetch_add(1, std::memory_order_relaxed);
+  return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                      absl::StrCat("the router is overloaded: ", options_.max_queue,
+                                   " searches are already waiting for a worker (--max-queue); retry later"));
 }
 
 void RouterService::WorkerLoop() {
@@ -553,7 +562,8 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
                            precomputed_mwh > 0 && budget_mwh <= precomputed_mwh;
   FillSnapped(*from, resp->mutable_origin());
   FillSnapped(*to, resp->mutable_destination());
-  Submit([this, call, resp, from = *from, to = *to, budget_mwh, epsilon, geometry, costs_only, precomputed](Worker& w) {
+  const bool queued = Submit([this, call, resp, from = *from, to = *to, budget_mwh, epsilon, geometry, costs_only,
+                              precomputed](Worker& w) {
     CallInterrupt& interrupt = call->interrupt();
     if (absl::Status s = interrupt.Check(); !s.ok()) {
       interrupted_.fetch_add(1, std::memory_order_relaxed);
@@ -587,6 +597,7 @@ grpc::ServerUnaryReactor* RouterService::ComputeParetoRoutes(grpc::CallbackServe
     stats->set_search(SearchName(data_, w.router, precomputed, epsilon));
     call->Finish(grpc::Status::OK);
   });
+  if (!queued) call->Finish(Overloaded());
   return call;
 }
 
@@ -666,10 +677,11 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
   FillSnapped(*to, resp->mutable_destination());
   resp->set_strategy(StrategyName(plan_req->strategy));
   resp->set_waits_fallback(fallback_now);
-  Submit([this, call, req, resp, plan_req = *std::move(plan_req), stub = std::move(stub), oracle_options,
-          fallback = req->csdb().fallback_to_zero_waits()](Worker& w) mutable {
+  const bool queued = Submit([this, call, req, resp, plan_req = *std::move(plan_req), stub = std::move(stub),
+                              oracle_options, fallback = req->csdb().fallback_to_zero_waits()](Worker& w) mutable {
     RunPlan(w, call, *req, plan_req, stub.get(), oracle_options, fallback, resp);
   });
+  if (!queued) call->Finish(Overloaded());
   return call;
 }
 

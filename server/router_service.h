@@ -34,8 +34,9 @@ namespace routerpb = ::evr::router::v1;
 //
 // Threads: the gRPC callback threads only parse and answer; every search runs on a pool of
 // `threads` workers, each owning its Planner and ParetoRouter (the per-thread query objects), so
-// at most `threads` searches run at once and the rest queue. A queued call whose deadline passes
-// or that the client cancels is answered without searching.
+// at most `threads` searches run at once and at most `max_queue` more wait; a call beyond those is
+// RESOURCE_EXHAUSTED. A queued call whose deadline passes or that the client cancels is answered
+// without searching.
 class RouterService final : public routerpb::Router::CallbackService {
  public:
   struct Options {
@@ -44,7 +45,11 @@ class RouterService final : public routerpb::Router::CallbackService {
     // Further CSDBs a request may name in csdb.address; any other is PERMISSION_DENIED.
     std::vector<std::string> csdb_allow;
     int threads = 0;  // 0: std::thread::hardware_concurrency()
+    // Searches that may wait for a worker; a call beyond them is RESOURCE_EXHAUSTED at once, so a
+    // burst cannot push every queued call past its deadline. 0: no limit.
+    int max_queue = kDefaultMaxQueue;
   };
+  static constexpr int kDefaultMaxQueue = 256;
   // `dataset` and `data` must outlive the service.
   RouterService(const DataSet& dataset, const RoutingData& data, Options options);
   ~RouterService() override;
@@ -56,6 +61,8 @@ class RouterService final : public routerpb::Router::CallbackService {
   int threads() const { return static_cast<int>(workers_.size()); }
   // Searches stopped by a deadline or a cancellation (for tests and metrics).
   uint64_t interrupted_searches() const { return interrupted_.load(std::memory_order_relaxed); }
+  // Calls refused because `max_queue` searches were already waiting.
+  uint64_t rejected_calls() const { return rejected_.load(std::memory_order_relaxed); }
 
   grpc::ServerUnaryReactor* ComputeParetoRoutes(grpc::CallbackServerContext* ctx,
                                                 const routerpb::ComputeParetoRoutesRequest* req,
@@ -71,7 +78,10 @@ class RouterService final : public routerpb::Router::CallbackService {
   struct Worker;
   using Job = std::function<void(Worker&)>;
 
-  void Submit(Job job);
+  // Queues `job` for a worker; false (and `job` dropped) when `max_queue` jobs already wait.
+  bool Submit(Job job);
+  // RESOURCE_EXHAUSTED for a call Submit refused.
+  grpc::Status Overloaded();
   void WorkerLoop();
   // PlanChargingRoute's steps: on the gRPC thread, which CSDB to ask for waits (if any); on a
   // worker, the plan and the answer.
@@ -93,6 +103,7 @@ class RouterService final : public routerpb::Router::CallbackService {
   google::protobuf::RepeatedPtrField<routerpb::StationInfo> station_list_;
   CsdbChannels csdb_;
   std::atomic<uint64_t> interrupted_{0};
+  std::atomic<uint64_t> rejected_{0};
 
   std::mutex mu_;
   std::condition_variable cv_;

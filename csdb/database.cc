@@ -132,6 +132,19 @@ std::vector<ScenarioRow> Database::ListScenarios() const {
   return out;
 }
 
+std::vector<std::pair<std::string, size_t>> Database::PlannedStops() const {
+  std::vector<std::pair<std::string, std::shared_ptr<Scenario>>> scenarios;
+  {
+    std::shared_lock<std::shared_mutex> lock(mu_);
+    for (const auto& [name, s] : scenarios_) scenarios.emplace_back(name, s);
+  }
+  std::sort(scenarios.begin(), scenarios.end());
+  std::vector<std::pair<std::string, size_t>> out;
+  out.reserve(scenarios.size());
+  for (const auto& [name, s] : scenarios) out.emplace_back(name, s->planned_stops());
+  return out;
+}
+
 absl::StatusOr<ScenarioRow> Database::GetScenario(absl::string_view name) const {
   absl::StatusOr<std::shared_ptr<Scenario>> s = Find(name);
   if (!s.ok()) return s.status();

@@ -8,6 +8,7 @@
 #include <shared_mutex>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
@@ -65,6 +66,8 @@ class Database {
   absl::StatusOr<Written> DropScenario(absl::string_view name);
   std::vector<ScenarioRow> ListScenarios() const;
   absl::StatusOr<ScenarioRow> GetScenario(absl::string_view name) const;
+  // Each scenario's name and planned stops held (Scenario::planned_stops), by name.
+  std::vector<std::pair<std::string, size_t>> PlannedStops() const;
 
   absl::StatusOr<Written> AnnounceStops(absl::string_view scenario, const std::string& vehicle, const std::string& trip,
                                         std::span<const StopSpec> stops, bool replace_trip, std::optional<TimeMs> now,

@@ -360,6 +360,11 @@ Scenario::StationView Scenario::ViewStation(StationId station, TimeMs now) {
   return v;
 }
 
+size_t Scenario::planned_stops() const {
+  std::shared_lock<std::shared_mutex> lock(mu_);
+  return stops_.size();
+}
+
 std::vector<std::pair<StopKey, StopSpec>> Scenario::VehicleStops(const std::string& vehicle) const {
   std::shared_lock<std::shared_mutex> lock(mu_);
   std::vector<std::pair<StopKey, StopSpec>> out;

@@ -112,6 +112,10 @@ class Scenario {
   };
   StationView ViewStation(StationId station, TimeMs now);
 
+  // Planned stops held (those whose arrival has passed leave at the next read or write of their
+  // station).
+  size_t planned_stops() const;
+
   // Stops of one vehicle (all trips), in key order.
   std::vector<std::pair<StopKey, StopSpec>> VehicleStops(const std::string& vehicle) const;
 

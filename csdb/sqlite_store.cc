@@ -1,7 +1,9 @@
 #include "csdb/sqlite_store.h"
 
+#include <chrono>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 #include <sqlite3.h>
 
@@ -105,10 +107,11 @@ absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string
       return absl::FailedPreconditionError(absl::StrCat("store '", path, "': ", s.message()));
     }
   }
-  return std::unique_ptr<SqliteStore>(new SqliteStore(db));
+  return std::unique_ptr<SqliteStore>(new SqliteStore(db, std::move(options.on_commit)));
 }
 
-SqliteStore::SqliteStore(sqlite3* db) : db_(db), writer_([this] { WriterLoop(); }) {}
+SqliteStore::SqliteStore(sqlite3* db, std::function<void(double, size_t)> on_commit)
+    : db_(db), on_commit_(std::move(on_commit)), writer_([this] { WriterLoop(); }) {}
 
 SqliteStore::~SqliteStore() {
   (void)Close();
@@ -201,7 +204,13 @@ void SqliteStore::WriterLoop() {
     const uint64_t last = submitted_;
     absl::Status status = failure_.ok() ? absl::OkStatus() : failure_;
     lock.unlock();
-    if (status.ok()) status = Write(batches);
+    if (status.ok()) {
+      const auto start = std::chrono::steady_clock::now();
+      status = Write(batches);
+      if (status.ok() && on_commit_) {
+        on_commit_(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), batches.size());
+      }
+    }
     lock.lock();
     if (status.ok()) {
       durable_ = last;

@@ -3,6 +3,7 @@
 
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,6 +20,10 @@ struct SqliteOptions {
   // FULL: a commit is on disk (survives power loss). NORMAL: in the OS after commit (survives
   // kill -9 of the server, not a power cut), faster.
   bool synchronous_full = true;
+  // When set, hears the wall time of every committed transaction (BEGIN to COMMIT, in seconds)
+  // and the batches it held, on the writer thread; it must be quick and thread-safe. The servers
+  // feed their commit latency histogram from it (the core knows no metrics library).
+  std::function<void(double seconds, size_t batches)> on_commit;
 };
 
 // The embedded default store: SQLite in WAL mode. One writer thread takes every batch queued
@@ -37,11 +42,12 @@ class SqliteStore final : public Store {
   uint64_t transactions() const;  // commits so far (to see group commit at work)
 
  private:
-  explicit SqliteStore(sqlite3* db);
+  SqliteStore(sqlite3* db, std::function<void(double, size_t)> on_commit);
   void WriterLoop();
   absl::Status Write(const std::vector<std::vector<Mutation>>& batches);
 
   sqlite3* db_;
+  std::function<void(double, size_t)> on_commit_;
   mutable std::mutex mu_;
   std::condition_variable work_cv_;
   std::deque<std::vector<Mutation>> queue_;

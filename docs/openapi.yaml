@@ -249,11 +249,23 @@ paths:
   /v1/stations/{id}:
     get:
       x-evr-server: csdb
-      summary: Csdb.GetStation (live charge point state and hourly utilization)
+      summary: Csdb.GetStation (live charge point state, hourly utilization and the next hours' forecast waits)
+      description: >-
+        evr.csdb.v1.Station. `forecast` holds the EstimateWaits answer for arrivals at now, now + 1 h,
+        ..., now + forecast_hours h (`arrival_time`, `estimate` {wait, charge_start_time,
+        in_service}), computed by the same service code as POST /v1/waits.
       parameters:
         - {name: id, in: path, required: true, schema: {type: integer}, example: 0}
         - {$ref: '#/components/parameters/Scenario'}
         - {name: now, in: query, schema: {type: number}}
+        - name: forecast_hours
+          in: query
+          description: hours of forecast after now (0 turns it off); over HTTP the default is 6, over gRPC 0
+          schema: {type: integer, minimum: 0, maximum: 168, default: 6}
+        - name: use_statistics
+          in: query
+          description: add the statistical stops to the planned ones, as in POST /v1/waits
+          schema: {type: boolean, default: false}
       responses:
         '200': {$ref: '#/components/responses/Ok'}
         default: {$ref: '#/components/responses/Error'}

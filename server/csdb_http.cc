@@ -1,7 +1,12 @@
 #include "server/csdb_http.h"
 
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -12,6 +17,12 @@ namespace {
 
 namespace cpb = ::evr::csdb::v1;
 using Stub = cpb::Csdb::Stub;
+
+// GET /v1/stations/{id} answers with the next hours' waits unless ?forecast_hours says otherwise.
+constexpr uint32_t kDefaultForecastHours = 6;
+
+constexpr char kPlannedStops[] = "evr_csdb_planned_stops";
+constexpr char kPlannedStopsHelp[] = "Planned (announced) stops the CSDB holds, by scenario";
 
 // A POST route whose body is the request message.
 #define EVR_CSDB_POST(path, Method, Request, Response)                                                                 \
@@ -46,6 +57,17 @@ absl::Status FillGetStation(const HttpRequest& r, cpb::GetStationRequest* in) {
   bool has_now = false;
   if (absl::Status s = ParseNow(r, &now, &has_now); !s.ok()) return s;
   if (has_now) in->set_now(now);
+  in->set_forecast_hours(kDefaultForecastHours);
+  if (const std::string hours = r.query("forecast_hours"); !hours.empty()) {
+    uint32_t n = 0;
+    if (!absl::SimpleAtoi(hours, &n)) return absl::InvalidArgumentError("forecast_hours must be a whole number");
+    in->set_forecast_hours(n);
+  }
+  if (const std::string stats = r.query("use_statistics"); !stats.empty()) {
+    bool use = false;
+    if (!absl::SimpleAtob(stats, &use)) return absl::InvalidArgumentError("use_statistics must be true or false");
+    in->set_use_statistics(use);
+  }
   return absl::OkStatus();
 }
 
@@ -126,7 +148,40 @@ std::function<void()> AddCsdbGauges(Metrics& metrics, const csdb::Database& db) 
   metrics.Gauge("evr_csdb_stations", "Charging stations the CSDB serves")
       .Set(static_cast<double>(db.stations().size()));
   prometheus::Gauge& scenarios = metrics.Gauge("evr_csdb_scenarios", "Scenarios in the CSDB");
-  return [&db, &scenarios] { scenarios.Set(static_cast<double>(db.ListScenarios().size())); };
+  // The planned stops of each scenario; a scenario that is gone loses its series. Scrapes may run
+  // at once on several HTTP threads, hence the lock around the names seen last time.
+  struct Seen {
+    std::mutex mu;
+    std::set<std::string> names;
+  };
+  auto seen = std::make_shared<Seen>();
+  return [&db, &scenarios, &metrics, seen] {
+    scenarios.Set(static_cast<double>(db.ListScenarios().size()));
+    const std::vector<std::pair<std::string, size_t>> stops = db.PlannedStops();
+    std::lock_guard<std::mutex> lock(seen->mu);
+    std::set<std::string> now;
+    for (const auto& [name, count] : stops) {
+      metrics.Gauge(kPlannedStops, kPlannedStopsHelp, {{"scenario", name}}).Set(static_cast<double>(count));
+      now.insert(name);
+    }
+    for (const std::string& name : seen->names) {
+      if (!now.contains(name)) metrics.RemoveGauge(kPlannedStops, {{"scenario", name}});
+    }
+    seen->names = std::move(now);
+  };
+}
+
+std::function<void(double, size_t)> CsdbCommitObserver(Metrics& metrics) {
+  prometheus::Histogram& latency =
+      metrics.Histogram("evr_csdb_store_commit_duration_seconds",
+                        "SQLite store transactions from BEGIN to COMMIT (group commit: one per batch of writes)",
+                        {0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5});
+  prometheus::Counter& batches =
+      metrics.Counter("evr_csdb_store_committed_writes_total", "Write batches made durable by the store's commits");
+  return [&latency, &batches](double seconds, size_t n) {
+    latency.Observe(seconds);
+    batches.Increment(static_cast<double>(n));
+  };
 }
 
 }  // namespace evr::server

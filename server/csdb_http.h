@@ -9,7 +9,8 @@
 //   POST   /v1/waits                         EstimateWaits
 //   POST   /v1/wait-profiles                 EstimateWaitProfiles
 //   GET    /v1/stations                      ListStations (?page_size, ?page_token)
-//   GET    /v1/stations/{id}                 GetStation (?scenario, ?now)
+//   GET    /v1/stations/{id}                 GetStation (?scenario, ?now, ?forecast_hours (default 6),
+//                                            ?use_statistics): status and the hourly forecast
 //   GET    /v1/scenarios                     ListScenarios
 //   POST   /v1/scenarios                     CreateScenario                 (write)
 //   GET    /v1/scenarios/{name}              GetScenario
@@ -22,6 +23,7 @@
 //   POST   /v1/statistics:import             ImportStatistics               (write)
 //   GET    /v1/statistics                    ExportStatistics (?scenario)
 //   GET    /metrics                          Prometheus metrics
+#include <cstddef>
 #include <functional>
 #include <memory>
 
@@ -35,9 +37,13 @@ namespace evr::server {
 // Every route above but /metrics.
 void AddCsdbRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> channel);
 
-// The stations and scenarios gauges; returns what updates them before each scrape. `db` must
-// outlive the metrics' servers.
+// The stations, scenarios and planned-stops gauges; returns what updates them before each scrape.
+// `db` must outlive the metrics' servers.
 std::function<void()> AddCsdbGauges(Metrics& metrics, const csdb::Database& db);
+
+// The store's commit latency histogram (and committed writes counter), fed by what this returns:
+// pass it as csdb::SqliteOptions::on_commit. `metrics` must outlive the store.
+std::function<void(double seconds, size_t batches)> CsdbCommitObserver(Metrics& metrics);
 
 }  // namespace evr::server
 

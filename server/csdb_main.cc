@@ -114,9 +114,13 @@ int Run(int argc, char** argv) {
   }
   spdlog::info("{} stations from {}", stations->size(), o.dataset.empty() ? o.stations : o.dataset);
 
+  server::Metrics metrics("csdb");
   std::unique_ptr<csdb::SqliteStore> store;
   if (o.store != "none") {
-    absl::StatusOr<std::unique_ptr<csdb::SqliteStore>> opened = csdb::SqliteStore::Open(o.store, {o.sync_full});
+    csdb::SqliteOptions store_options;
+    store_options.synchronous_full = o.sync_full;
+    store_options.on_commit = server::CsdbCommitObserver(metrics);
+    absl::StatusOr<std::unique_ptr<csdb::SqliteStore>> opened = csdb::SqliteStore::Open(o.store, store_options);
     if (!opened.ok()) {
       spdlog::error("{}", opened.status().message());
       return 1;
@@ -132,7 +136,6 @@ int Run(int argc, char** argv) {
   spdlog::info("store {}: {} scenarios restored in {:.1f} ms", o.store, db.ListScenarios().size(),
                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - restore_start).count());
 
-  server::Metrics metrics("csdb");
   o.server.metrics = &metrics;
   absl::StatusOr<std::unique_ptr<server::CsdbServer>> server = server::CsdbServer::Start(&db, o.server);
   if (!server.ok()) {

@@ -176,6 +176,29 @@ grpc::ServerUnaryReactor* CsdbService::GetStation(grpc::CallbackServerContext* c
   }
   resp->set_planned_stops(static_cast<uint32_t>(view.planned_stops));
   for (double u : view.utilization) resp->add_hourly_utilization(u);
+  if (req->forecast_hours() > 0) {
+    // The same core call as EstimateWaits, one query per hour from now on.
+    const int64_t hours = req->forecast_hours();
+    if (hours * csdb::kMsPerHour > db_->options().max_horizon) {
+      reactor->Finish(grpc::Status(
+          grpc::StatusCode::INVALID_ARGUMENT,
+          absl::StrCat("forecast_hours must be 0..", db_->options().max_horizon / csdb::kMsPerHour, ", got ", hours)));
+      return reactor;
+    }
+    std::vector<csdb::EstimateQuery> queries;
+    queries.reserve(static_cast<size_t>(hours) + 1);
+    for (int64_t k = 0; k <= hours; ++k) {
+      queries.push_back({csdb::StationId(id), t + k * csdb::kMsPerHour});
+    }
+    std::vector<csdb::Estimate> estimates;
+    EVR_CHECK_OR_FINISH(db_->EstimateWaits(scenario, queries, req->use_statistics(), t, &estimates));
+    resp->mutable_forecast()->Reserve(static_cast<int>(estimates.size()));
+    for (size_t k = 0; k < estimates.size(); ++k) {
+      csdbpb::ForecastWait* f = resp->add_forecast();
+      f->set_arrival_time(csdb::ToSeconds(queries[k].arrival));
+      FillEstimate(estimates[k], f->mutable_estimate());
+    }
+  }
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

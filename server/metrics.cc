@@ -78,6 +78,22 @@ prometheus::Counter& Metrics::Counter(const std::string& name, const std::string
   return it->second->Add(labels);
 }
 
+prometheus::Histogram& Metrics::Histogram(const std::string& name, const std::string& help,
+                                          const prometheus::Histogram::BucketBoundaries& buckets,
+                                          const std::map<std::string, std::string>& labels) {
+  auto it = histograms_.find(name);
+  if (it == histograms_.end()) {
+    it = histograms_.emplace(name, &prometheus::BuildHistogram().Name(name).Help(help).Register(*registry_)).first;
+  }
+  return it->second->Add(labels, buckets);
+}
+
+void Metrics::RemoveGauge(const std::string& name, const std::map<std::string, std::string>& labels) {
+  auto it = gauges_.find(name);
+  if (it == gauges_.end() || !it->second->Has(labels)) return;
+  it->second->Remove(&it->second->Add(labels));
+}
+
 std::string Metrics::Scrape() const {
   std::ostringstream out;
   prometheus::TextSerializer().Serialize(out, registry_->Collect());

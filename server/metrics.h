@@ -37,6 +37,11 @@ class Metrics {
                            const std::map<std::string, std::string>& labels = {});
   prometheus::Counter& Counter(const std::string& name, const std::string& help,
                                const std::map<std::string, std::string>& labels = {});
+  prometheus::Histogram& Histogram(const std::string& name, const std::string& help,
+                                   const prometheus::Histogram::BucketBoundaries& buckets,
+                                   const std::map<std::string, std::string>& labels = {});
+  // Forgets the gauge `name` with these labels (a scenario that is gone); nothing if unknown.
+  void RemoveGauge(const std::string& name, const std::map<std::string, std::string>& labels);
 
   // Everything in the text exposition format (version 0.0.4).
   std::string Scrape() const;
@@ -52,6 +57,7 @@ class Metrics {
   prometheus::Gauge* grpc_in_flight_;
   std::map<std::string, prometheus::Family<prometheus::Gauge>*> gauges_;
   std::map<std::string, prometheus::Family<prometheus::Counter>*> counters_;
+  std::map<std::string, prometheus::Family<prometheus::Histogram>*> histograms_;
 };
 
 }  // namespace evr::server

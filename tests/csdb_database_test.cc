@@ -56,6 +56,23 @@ TEST_CASE("Database: announcing is idempotent by (vehicle, trip, index); replace
   CHECK(One(db, 0, kT0 + Min(60)).wait == 0);
 }
 
+TEST_CASE("Database: planned stops per scenario", "[csdb]") {
+  Database db(Stations({1, 2}), nullptr, FixedClock());
+  REQUIRE(db.Restore().ok());
+  REQUIRE(db.CreateScenario({"other", false, true}).ok());
+  const std::vector<StopSpec> plan = {{0, StationId(0), kT0 + Min(10), Min(30)},
+                                      {1, StationId(1), kT0 + Min(90), Min(20)}};
+  AnnounceResult r;
+  REQUIRE(db.AnnounceStops("other", "car1", "trip1", plan, false, std::nullopt, &r).ok());
+  using Counts = std::vector<std::pair<std::string, size_t>>;
+  CHECK(db.PlannedStops() == Counts{{"default", 0}, {"other", 2}});
+  int removed = 0;
+  REQUIRE(db.CancelStops("other", "car1", "trip1", uint32_t{1}, std::nullopt, &removed).ok());
+  CHECK(db.PlannedStops() == Counts{{"default", 0}, {"other", 1}});
+  REQUIRE(db.DropScenario("other").ok());
+  CHECK(db.PlannedStops() == Counts{{"default", 0}});
+}
+
 TEST_CASE("Database: stops in the past expire and are not stored", "[csdb]") {
   Database db(Stations({1}), nullptr, FixedClock());
   REQUIRE(db.Restore().ok());

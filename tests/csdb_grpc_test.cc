@@ -169,6 +169,18 @@ TEST_CASE("gRPC: every method on loopback", "[grpc]") {
     CHECK(station.charge_points(1).busy());
     CHECK(station.charge_points(1).busy_until() == kNow + 900);
     CHECK(station.hourly_utilization_size() == 24);
+    CHECK(station.forecast_size() == 0);  // only when asked for
+    // The forecast: EstimateWaits at now, +1 h, +2 h; point 1 is free from +15 min on.
+    get.set_forecast_hours(2);
+    REQUIRE(f.stub->GetStation(Fixture::Ctx().get(), get, &station).ok());
+    REQUIRE(station.forecast_size() == 3);
+    CHECK(station.forecast(0).arrival_time() == kNow);
+    CHECK(station.forecast(0).estimate().wait() == Approx(900));
+    CHECK(station.forecast(2).arrival_time() == kNow + 7200);
+    CHECK(station.forecast(1).estimate().wait() == Approx(f.Wait("scenarios/sim-1", "stations/1", kNow + 3600)));
+    CHECK(station.forecast(1).estimate().in_service());
+    get.set_forecast_hours(169);  // beyond the 7-day horizon
+    CHECK(f.stub->GetStation(Fixture::Ctx().get(), get, &station).error_code() == grpc::StatusCode::INVALID_ARGUMENT);
   }
   {
     csdbpb::ImportStatisticsRequest req;

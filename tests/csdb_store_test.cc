@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <mutex>
 #include <random>
 #include <thread>
 
@@ -49,6 +50,35 @@ bool Same(const std::vector<Estimate>& a, const std::vector<Estimate>& b) {
     if (a[i].start != b[i].start || a[i].in_service != b[i].in_service) return false;
   }
   return true;
+}
+
+TEST_CASE("SqliteStore: on_commit hears every transaction and the batches it made durable", "[store]") {
+  const std::string path = TempStore("on_commit.db");
+  std::mutex mu;
+  size_t commits = 0, batches = 0;
+  double seconds = 0;
+  SqliteOptions options;
+  options.on_commit = [&](double s, size_t n) {
+    std::lock_guard<std::mutex> lock(mu);
+    ++commits;
+    batches += n;
+    seconds += s;
+  };
+  auto store = SqliteStore::Open(path, options);
+  REQUIRE(store.ok());
+  Database db(Stations(2, 1), store->get(), FixedClock());
+  REQUIRE(db.Restore().ok());
+  const std::vector<StopSpec> stops = {{0, StationId(0), kT0 + kMsPerHour, 30 * kMsPerMinute}};
+  AnnounceResult result;
+  absl::StatusOr<Written> w = db.AnnounceStops(kDefaultScenario, "car", "t", stops, false, std::nullopt, &result);
+  REQUIRE(w.ok());
+  REQUIRE((*store)->Wait(w->ticket).ok());
+  REQUIRE((*store)->Close().ok());
+  std::lock_guard<std::mutex> lock(mu);
+  CHECK(commits == (*store)->transactions());
+  CHECK(commits >= 1);
+  CHECK(batches == w->ticket);  // the default scenario's row and the announcement, nothing lost
+  CHECK(seconds > 0);
 }
 
 TEST_CASE("SqliteStore: a restart restores scenarios, stops, live status, statistics and estimates", "[store]") {

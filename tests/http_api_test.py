@@ -141,6 +141,13 @@ def check_csdb(csdb):
     st, body, _ = call(base, 'GET', '/v1/stations/0')
     check('station 200', st == 200 and body.get('name') == 'stations/0' and len(body.get('hourly_utilization', [])) == 24,
           f'{st} {body}')
+    check('station: 6 h forecast by default', len(body.get('forecast', [])) == 7, body.get('forecast'))
+    st, body, _ = call(base, 'GET', '/v1/stations/0?forecast_hours=0')
+    check('station: forecast_hours=0, no forecast', st == 200 and 'forecast' not in body, f'{st} {body}')
+    error_body('forecast_hours too far', call(base, 'GET', '/v1/stations/0?forecast_hours=169'), 400,
+               'INVALID_ARGUMENT')
+    error_body('forecast_hours not a number', call(base, 'GET', '/v1/stations/0?forecast_hours=-1'), 400,
+               'INVALID_ARGUMENT')
     error_body('unknown CSDB station', call(base, 'GET', '/v1/stations/99999999'), 404, 'NOT_FOUND')
     error_body('bad station id', call(base, 'GET', '/v1/stations/x'), 400, 'INVALID_ARGUMENT')
     stops = {'vehicle': 'car-1', 'trip': 't1', 'now': DEPART,
@@ -164,6 +171,7 @@ def check_csdb(csdb):
     st, _, _ = call(base, 'DELETE', '/v1/scenarios/http', headers=auth)
     check('delete scenario', st == 200, st)
     error_body('deleted scenario', call(base, 'GET', '/v1/scenarios/http'), 404, 'NOT_FOUND')
+    forecast_stops = check_forecast(base, auth)
     # CORS, for the router's map page: a preflight, and the header on answers.
     st, _, hdrs = call(base, 'OPTIONS', '/v1/waits', headers={'Origin': 'http://127.0.0.1:1',
                                                               'Access-Control-Request-Method': 'POST'})
@@ -171,6 +179,7 @@ def check_csdb(csdb):
           and 'Content-Type' in hdrs.get('Access-Control-Allow-Headers', ''), (st, dict(hdrs)))
     _, _, hdrs = call(base, 'GET', '/v1/stations/0')
     check('CORS header on answers', hdrs.get('Access-Control-Allow-Origin') == '*', dict(hdrs))
+    return forecast_stops
 
 
 def openapi_routes(path):
@@ -240,7 +249,39 @@ def metric(metrics, name, **labels):
     return sum(v for (n, ls), v in metrics.items() if n == name and want <= set(ls))
 
 
-def check_metrics(router, csdb, info):
+def check_forecast(base, auth):
+    """GET /v1/stations/{id}'s forecast is EstimateWaits' answer at now + k h, and sees planned stops."""
+    st, body, _ = call(base, 'POST', '/v1/scenarios', {'scenario_id': 'forecast'}, headers=auth)
+    check('create forecast scenario', st == 200, f'{st} {body}')
+    _, station, _ = call(base, 'GET', '/v1/stations/0?forecast_hours=0')
+    points = len(station.get('charge_points', []))
+    # Every charge point taken from now + 30 min to now + 2.5 h: arrivals at +1 h and +2 h wait.
+    stops = {'scenario': 'scenarios/forecast', 'vehicle': 'fleet', 'trip': 'f', 'now': DEPART,
+             'stops': [{'index': i, 'station': 'stations/0', 'arrival_time': DEPART + 1800, 'charging_duration': 7200}
+                       for i in range(points)]}
+    st, body, _ = call(base, 'POST', '/v1/stops:announce', stops, headers=auth)
+    check('announce the forecast stops', st == 200 and body.get('stored') == points, f'{st} {body}')
+    st, body, _ = call(base, 'GET', f'/v1/stations/0?scenario=scenarios/forecast&now={DEPART}&forecast_hours=4')
+    forecast = body.get('forecast', [])
+    check('forecast: now .. now + 4 h', st == 200 and [f.get('arrival_time') for f in forecast]
+          == [DEPART + 3600 * k for k in range(5)], f'{st} {forecast}')
+    check('forecast: planned stops seen', st == 200 and body.get('planned_stops') == points, body.get('planned_stops'))
+    waits = [f.get('estimate', {}).get('wait', 0) for f in forecast]
+    check('forecast: no wait now, waits at +1 h and +2 h, none at +3 h',
+          len(waits) == 5 and waits[0] == 0 and waits[1] > 0 and waits[2] > 0 and waits[3] == 0, waits)
+    st, est, _ = call(base, 'POST', '/v1/waits', {'scenario': 'scenarios/forecast', 'now': DEPART, 'queries': [
+        {'station': 'stations/0', 'arrival_time': DEPART + 3600 * k} for k in range(5)]})
+    check('forecast equals EstimateWaits', st == 200 and est.get('estimates') == [f.get('estimate') for f in forecast],
+          f'{est} {forecast}')
+    st, body, _ = call(base, 'GET', f'/v1/stations/0?scenario=scenarios/forecast&now={DEPART}&forecast_hours=1'
+                       '&use_statistics=true')
+    check('forecast with statistics', st == 200 and len(body.get('forecast', [])) == 2, f'{st} {body}')
+    error_body('use_statistics not a bool', call(base, 'GET', '/v1/stations/0?use_statistics=maybe'), 400,
+               'INVALID_ARGUMENT')
+    return points
+
+
+def check_metrics(router, csdb, info, forecast_stops):
     for server in (router, csdb):
         st, text, hdrs = call(server.base, 'GET', '/metrics')
         check(f'{server.name}: /metrics 200 text', st == 200 and 'text/plain' in hdrs['Content-Type'], st)
@@ -282,7 +323,28 @@ def check_metrics(router, csdb, info):
             check('csdb: scenarios gauge', metric(m, 'evr_csdb_scenarios') >= 1)
             check('csdb: gRPC writes refused counted',
                   metric(m, 'evr_grpc_requests_total', method='AnnounceStops', code='UNAUTHENTICATED') >= 2)
-            check('csdb: gRPC writes counted', metric(m, 'evr_grpc_requests_total', method='AnnounceStops', code='OK') == 1)
+            check('csdb: gRPC writes counted', metric(m, 'evr_grpc_requests_total', method='AnnounceStops', code='OK') == 2)
+            # car-1's stop (at DEPART + 1 h) expired when GET /v1/stations/0 ran on the wall clock.
+            check('csdb: planned stops gauge, default scenario', metric(m, 'evr_csdb_planned_stops', scenario='default')
+                  == 0 and 'evr_csdb_planned_stops{scenario="default"}' in text,
+                  metric(m, 'evr_csdb_planned_stops', scenario='default'))
+            check('csdb: planned stops gauge, forecast scenario',
+                  metric(m, 'evr_csdb_planned_stops', scenario='forecast') == forecast_stops > 0,
+                  (metric(m, 'evr_csdb_planned_stops', scenario='forecast'), forecast_stops))
+            # Writes so far: the default scenario at the start, two announces, three scenario
+            # writes (create, reset, delete of 'http') and the forecast scenario: 7 batches, fewer
+            # transactions when group commit joined some.
+            commits = metric(m, 'evr_csdb_store_commit_duration_seconds_count')
+            check('csdb: store commit histogram', 1 <= commits <= 7
+                  and metric(m, 'evr_csdb_store_commit_duration_seconds_sum') > 0
+                  and metric(m, 'evr_csdb_store_commit_duration_seconds_bucket', le='+Inf') == commits, commits)
+            check('csdb: committed writes', metric(m, 'evr_csdb_store_committed_writes_total') == 7,
+                  metric(m, 'evr_csdb_store_committed_writes_total'))
+            st, _, _ = call(server.base, 'DELETE', '/v1/scenarios/forecast', headers={'Authorization': f'Bearer {TOKEN}'})
+            _, text, _ = call(server.base, 'GET', '/metrics')
+            check('csdb: a deleted scenario leaves the planned stops gauge',
+                  st == 200 and 'scenario="forecast"' not in text and 'evr_csdb_planned_stops{scenario="default"}' in text,
+                  st)
             st, text, _ = call(server.metrics_base, 'GET', '/metrics')
             check('csdb: --metrics-listen serves /metrics', st == 200 and 'evr_grpc_requests_total{' in text, st)
             st, _, _ = call(server.metrics_base, 'POST', '/v1/waits', {})
@@ -295,14 +357,15 @@ def main():
         print(f'skipped: {dataset} not prepared (the Heidelberg inputs are not under EVR_DATA_DIR)')
         return 0
     work = work_dir('evr_http_api_')
-    router, csdb = start_both(router_server, csdb_server, dataset, work)
+    # The CSDB with a SQLite store, for its commit metrics.
+    router, csdb = start_both(router_server, csdb_server, dataset, work, store=os.path.join(work, 'csdb.db'))
     try:
         info = check_router(router, query)
         check_router_errors(router)
-        check_csdb(csdb)
+        forecast_stops = check_csdb(csdb)
         check_openapi(router, csdb, openapi)
         if info:
-            check_metrics(router, csdb, info)
+            check_metrics(router, csdb, info, forecast_stops)
     finally:
         for s in (router, csdb):
             rc = s.stop()

@@ -67,9 +67,9 @@ class Server:
             return -9
 
 
-def start_both(router_server, csdb_server, dataset, work, web_dir=None, map_csdb=False):
+def start_both(router_server, csdb_server, dataset, work, web_dir=None, map_csdb=False, store='none'):
     # The CSDB also serves /metrics alone on a port of its own (--metrics-listen).
-    csdb = Server('csdb', [csdb_server, '--store', 'none', '--dataset', dataset, '--token', TOKEN], work,
+    csdb = Server('csdb', [csdb_server, '--store', store, '--dataset', dataset, '--token', TOKEN], work,
                   metrics_listen=True)
     router_argv = [router_server, '--dataset', dataset, '--csdb', f'127.0.0.1:{csdb.grpc_port}', '--threads', '2']
     if web_dir:

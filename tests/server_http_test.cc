@@ -111,6 +111,27 @@ TEST_CASE("metrics: requests, latency and gauges in the text format", "[http][me
   CHECK_THAT(text, Catch::Contains(R"(evr_http_requests_in_flight{service="router"} 0)"));
 }
 
+TEST_CASE("metrics: histograms of a server's own, and gauges that go away", "[http][metrics]") {
+  Metrics m("csdb");
+  prometheus::Histogram& h = m.Histogram("evr_csdb_store_commit_duration_seconds", "commits", {0.001, 0.01});
+  h.Observe(0.0005);
+  h.Observe(0.005);
+  m.Gauge("evr_csdb_planned_stops", "stops", {{"scenario", "a"}}).Set(3);
+  m.Gauge("evr_csdb_planned_stops", "stops", {{"scenario", "b"}}).Set(4);
+  std::string text = m.Scrape();
+  CHECK_THAT(text, Catch::Contains("# TYPE evr_csdb_store_commit_duration_seconds histogram"));
+  CHECK_THAT(text, Catch::Contains(R"(evr_csdb_store_commit_duration_seconds_bucket{le="0.001"} 1)"));
+  CHECK_THAT(text, Catch::Contains(R"(evr_csdb_store_commit_duration_seconds_bucket{le="+Inf"} 2)"));
+  CHECK_THAT(text, Catch::Contains("evr_csdb_store_commit_duration_seconds_count 2"));
+  CHECK_THAT(text, Catch::Contains(R"(evr_csdb_planned_stops{scenario="a"} 3)"));
+  m.RemoveGauge("evr_csdb_planned_stops", {{"scenario", "a"}});
+  m.RemoveGauge("evr_csdb_planned_stops", {{"scenario", "never"}});  // unknown: nothing happens
+  m.RemoveGauge("evr_unknown", {});
+  text = m.Scrape();
+  CHECK_THAT(text, !Catch::Contains(R"(scenario="a")"));
+  CHECK_THAT(text, Catch::Contains(R"(evr_csdb_planned_stops{scenario="b"} 4)"));
+}
+
 TEST_CASE("the map's network: fewer segments at lower zooms, each drawn once", "[http][network]") {
   const RoadNetwork network = testing::RandomNetwork(7, 20);
   const RoadNetworkView net = View(network);

@@ -21,6 +21,7 @@
 #include "server/input_limits.h"
 #include "server/router_server.h"
 #include "tests/map_fixtures.h"
+#include "tests/router_server_fixture.h"
 
 namespace evr::server {
 namespace {
@@ -52,28 +53,12 @@ struct RemoveDataSet {
   ~RemoveDataSet() { std::filesystem::remove(DataSetFile()); }
 } remove_data_set;
 
-std::unique_ptr<grpc::ClientContext> Ctx(int timeout_ms = 20'000) {
-  auto ctx = std::make_unique<grpc::ClientContext>();
-  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(timeout_ms));
-  return ctx;
-}
+using testing::DeadlineContext;
 
-struct Router {
-  std::unique_ptr<RouterServer> server;
-  std::unique_ptr<pb::Router::Stub> stub;
-  explicit Router(const std::string& csdb = "", std::vector<std::string> allow = {}) {
-    RouterServerOptions o;
-    o.listen = "127.0.0.1:0";
-    o.dataset = DataSetPath();
-    o.csdb = csdb;
-    o.csdb_allow = std::move(allow);
-    o.threads = 1;
-    auto started = RouterServer::Start(o);
-    REQUIRE(started.ok());
-    server = *std::move(started);
-    stub = pb::Router::NewStub(
-        grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials()));
-  }
+// The router on the small network above, with one worker.
+struct Router : testing::InProcessRouter {
+  explicit Router(const std::string& csdb = "", std::vector<std::string> allow = {})
+      : InProcessRouter(DataSetPath(), csdb, /*threads=*/1, std::move(allow)) {}
 };
 
 struct Csdb {
@@ -103,12 +88,12 @@ pb::PlanChargingRouteRequest Plan() {
 
 grpc::Status Call(Router& r, const pb::PlanChargingRouteRequest& req) {
   pb::PlanChargingRouteResponse resp;
-  return r.stub->PlanChargingRoute(Ctx().get(), req, &resp);
+  return r.stub->PlanChargingRoute(DeadlineContext(20'000).get(), req, &resp);
 }
 
 grpc::Status Call(Router& r, const pb::ComputeParetoRoutesRequest& req, int timeout_ms = 20'000) {
   pb::ComputeParetoRoutesResponse resp;
-  return r.stub->ComputeParetoRoutes(Ctx(timeout_ms).get(), req, &resp);
+  return r.stub->ComputeParetoRoutes(DeadlineContext(timeout_ms).get(), req, &resp);
 }
 
 // An INVALID_ARGUMENT whose message names `field` and is short whatever the input's size.

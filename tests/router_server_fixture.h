@@ -10,6 +10,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <grpcpp/grpcpp.h>
@@ -19,8 +21,9 @@
 #include "server/router_server.h"
 #include "tests/test_data.h"
 
-namespace evr::server::testing {
+namespace evr::testing {
 
+#ifdef EVR_PREPARE_BINARY  // defined by the tests that prepare real data sets
 // The Germany skeleton ("germany") or Heidelberg ("heidelberg") prepared once per process and
 // per extra evr-prepare flags; empty when the inputs are missing. Removed at exit.
 inline std::string PreparedRouterDataSet(const std::string& name, const std::string& extra_flags = "") {
@@ -35,10 +38,9 @@ inline std::string PreparedRouterDataSet(const std::string& name, const std::str
   static Files files;
   const std::string key = name + " " + extra_flags;
   if (auto it = files.paths.find(key); it != files.paths.end()) return it->second;
-  const std::optional<std::string> stations =
-      evr::testing::DataFile("charging/bnetza-ladesaeulenregister-2022-01-01.csv");
-  const std::optional<std::string> roads = evr::testing::DataFile(
-      name == "germany" ? "roads/de-etisplus-impact-graph.graphml" : "osm/heidelberg-ors.osm.pbf");
+  const std::optional<std::string> stations = DataFile("charging/bnetza-ladesaeulenregister-2022-01-01.csv");
+  const std::optional<std::string> roads =
+      DataFile(name == "germany" ? "roads/de-etisplus-impact-graph.graphml" : "osm/heidelberg-ors.osm.pbf");
   std::string path;
   if (stations && roads) {
     path = (std::filesystem::temp_directory_path() /
@@ -55,6 +57,17 @@ inline std::string PreparedRouterDataSet(const std::string& name, const std::str
   return path;
 }
 
+// Binds `var` to the prepared data set, or warns and returns from the test when its inputs are
+// missing.
+#define EVR_REQUIRE_ROUTER_DATASET(var, name, extra_flags)                          \
+  const std::string var = ::evr::testing::PreparedRouterDataSet(name, extra_flags); \
+  if (var.empty()) {                                                                \
+    WARN("skipped: the " << name << " inputs are not under EVR_DATA_DIR");          \
+    return;                                                                         \
+  }
+
+#endif  // EVR_PREPARE_BINARY
+
 inline std::unique_ptr<grpc::ClientContext> DeadlineContext(int timeout_ms = 60'000) {
   auto ctx = std::make_unique<grpc::ClientContext>();
   ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(timeout_ms));
@@ -62,23 +75,40 @@ inline std::unique_ptr<grpc::ClientContext> DeadlineContext(int timeout_ms = 60'
 }
 
 struct InProcessRouter {
-  std::unique_ptr<RouterServer> server;
+  std::unique_ptr<server::RouterServer> server;
+  std::shared_ptr<grpc::Channel> channel;
   std::unique_ptr<router::v1::Router::Stub> stub;
 
-  explicit InProcessRouter(const std::string& dataset, int threads = 2) {
-    RouterServerOptions o;
+  explicit InProcessRouter(const std::string& dataset, const std::string& csdb = "", int threads = 2,
+                           std::vector<std::string> csdb_allow = {}) {
+    server::RouterServerOptions o;
     o.listen = "127.0.0.1:0";
     o.dataset = dataset;
+    o.csdb = csdb;
+    o.csdb_allow = std::move(csdb_allow);
     o.threads = threads;
-    auto started = RouterServer::Start(o);
+    auto started = server::RouterServer::Start(o);
     REQUIRE(started.ok());
     server = *std::move(started);
-    stub = router::v1::Router::NewStub(
-        grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials()));
+    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials());
+    stub = router::v1::Router::NewStub(channel);
   }
   const RoutingData& data() const { return server->data(); }
 };
 
-}  // namespace evr::server::testing
+// Hamburg -> Munich with a 40 kWh battery at a fixed departure, without waits.
+inline router::v1::PlanChargingRouteRequest HamburgMunichWithoutWaits() {
+  router::v1::PlanChargingRouteRequest req;
+  req.mutable_origin()->mutable_location()->set_lat(53.55);
+  req.mutable_origin()->mutable_location()->set_lng(9.99);
+  req.mutable_destination()->mutable_location()->set_lat(48.14);
+  req.mutable_destination()->mutable_location()->set_lng(11.58);
+  req.set_departure_time(1'700'000'000);
+  req.mutable_vehicle()->set_battery_kwh(40);
+  req.mutable_csdb()->set_enabled(false);
+  return req;
+}
+
+}  // namespace evr::testing
 
 #endif  // EVROUTE_TESTS_ROUTER_SERVER_FIXTURE_H_

@@ -21,26 +21,9 @@ namespace {
 
 namespace pb = ::evr::router::v1;
 using testing::DeadlineContext;
-using testing::PreparedRouterDataSet;
-
-pb::PlanChargingRouteRequest HamburgMunich() {
-  pb::PlanChargingRouteRequest req;
-  req.mutable_origin()->mutable_location()->set_lat(53.55);
-  req.mutable_origin()->mutable_location()->set_lng(9.99);
-  req.mutable_destination()->mutable_location()->set_lat(48.14);
-  req.mutable_destination()->mutable_location()->set_lng(11.58);
-  req.set_departure_time(1'700'000'000);
-  req.mutable_vehicle()->set_battery_kwh(40);
-  req.mutable_csdb()->set_enabled(false);
-  return req;
-}
 
 TEST_CASE("A burst beyond --max-queue is RESOURCE_EXHAUSTED and the router stays responsive", "[router_server]") {
-  const std::string path = PreparedRouterDataSet("germany");
-  if (path.empty()) {
-    WARN("skipped: the germany inputs are not under EVR_DATA_DIR");
-    return;
-  }
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   RouterServerOptions o;
   o.listen = "127.0.0.1:0";
   o.dataset = path;
@@ -52,7 +35,7 @@ TEST_CASE("A burst beyond --max-queue is RESOURCE_EXHAUSTED and the router stays
       grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()), grpc::InsecureChannelCredentials());
   std::unique_ptr<pb::Router::Stub> stub = pb::Router::NewStub(channel);
   pb::PlanChargingRouteResponse first;
-  REQUIRE(stub->PlanChargingRoute(DeadlineContext().get(), HamburgMunich(), &first).ok());
+  REQUIRE(stub->PlanChargingRoute(DeadlineContext().get(), testing::HamburgMunichWithoutWaits(), &first).ok());
 
   constexpr int kCalls = 48;
   std::mutex mu;
@@ -68,7 +51,8 @@ TEST_CASE("A burst beyond --max-queue is RESOURCE_EXHAUSTED and the router stays
         cv.wait(lock, [&] { return go; });
       }
       pb::PlanChargingRouteResponse resp;
-      const grpc::Status s = stub->PlanChargingRoute(DeadlineContext().get(), HamburgMunich(), &resp);
+      const grpc::Status s =
+          stub->PlanChargingRoute(DeadlineContext().get(), testing::HamburgMunichWithoutWaits(), &resp);
       if (s.ok()) {
         ok.fetch_add(1);
       } else if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
@@ -101,7 +85,7 @@ TEST_CASE("A burst beyond --max-queue is RESOURCE_EXHAUSTED and the router stays
 
   // After the burst the router plans again, with the same answer.
   pb::PlanChargingRouteResponse after;
-  REQUIRE(stub->PlanChargingRoute(DeadlineContext().get(), HamburgMunich(), &after).ok());
+  REQUIRE(stub->PlanChargingRoute(DeadlineContext().get(), testing::HamburgMunichWithoutWaits(), &after).ok());
   CHECK(after.totals().total_s() == first.totals().total_s());
 }
 

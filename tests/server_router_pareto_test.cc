@@ -17,7 +17,6 @@ namespace {
 namespace pb = ::evr::router::v1;
 using testing::DeadlineContext;
 using testing::InProcessRouter;
-using testing::PreparedRouterDataSet;
 
 // The response's routes as (time ms, energy mWh, level), to compare with a core search's set.
 std::vector<std::pair<Cost, uint32_t>> Costs(const pb::ComputeParetoRoutesResponse& resp) {
@@ -65,11 +64,7 @@ std::vector<std::pair<uint32_t, uint32_t>> StationPairs(uint32_t stations, size_
 
 // Station pairs (30 kWh) and trees (the default 100 kWh, but cut to 60 here to keep it quick).
 TEST_CASE("ComputeParetoRoutes looks station pairs up within the precomputed budget", "[router_server]") {
-  const std::string path = PreparedRouterDataSet("germany", "--tree-budget-kwh 60 --pair-budget-kwh 30");
-  if (path.empty()) {
-    WARN("skipped: the germany inputs are not under EVR_DATA_DIR");
-    return;
-  }
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "--tree-budget-kwh 60 --pair-budget-kwh 30");
   InProcessRouter r(path);
   const RoutingData& data = r.data();
   REQUIRE(data.pairs.has_value());
@@ -112,11 +107,7 @@ TEST_CASE("ComputeParetoRoutes looks station pairs up within the precomputed bud
 }
 
 TEST_CASE("ComputeParetoRoutes joins station trees within their budget", "[router_server]") {
-  const std::string path = PreparedRouterDataSet("germany", "--tree-budget-kwh 25 --pair-budget-kwh 0");
-  if (path.empty()) {
-    WARN("skipped: the germany inputs are not under EVR_DATA_DIR");
-    return;
-  }
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "--tree-budget-kwh 25 --pair-budget-kwh 0");
   InProcessRouter r(path);
   const RoutingData& data = r.data();
   REQUIRE(!data.pairs.has_value());
@@ -134,11 +125,7 @@ TEST_CASE("ComputeParetoRoutes joins station trees within their budget", "[route
 }
 
 TEST_CASE("ComputeParetoRoutes with costs_only refuses geometry and leaves lengths out", "[router_server]") {
-  const std::string path = PreparedRouterDataSet("germany", "--tree-budget-kwh 25 --pair-budget-kwh 0");
-  if (path.empty()) {
-    WARN("skipped: the germany inputs are not under EVR_DATA_DIR");
-    return;
-  }
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "--tree-budget-kwh 25 --pair-budget-kwh 0");
   InProcessRouter r(path);
   pb::ComputeParetoRoutesRequest req = StationRequest(0, 1, -1, true);
   req.mutable_geometry()->set_polyline(true);

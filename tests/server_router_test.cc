@@ -29,6 +29,7 @@
 #include "server/csdb_stations.h"
 #include "server/router_server.h"
 #include "tests/grpc_raw_calls.h"
+#include "tests/router_server_fixture.h"
 #include "tests/test_data.h"
 
 namespace evr::server {
@@ -40,71 +41,8 @@ namespace cpb = ::evr::csdb::v1;
 constexpr double kDepart = 1'700'000'000;  // a fixed clock: plans and CSDB answers repeat
 constexpr LatLon kHamburg{53.55, 9.99}, kMunich{48.14, 11.58}, kFrankfurt{50.11, 8.68};
 
-// Prepares a data set once per process with evr-prepare; empty when the inputs are missing.
-std::string PreparedDataSet(const std::string& name) {
-  static std::map<std::string, std::string> done;
-  if (auto it = done.find(name); it != done.end()) return it->second;
-  const std::optional<std::string> stations = testing::DataFile("charging/bnetza-ladesaeulenregister-2022-01-01.csv");
-  const std::optional<std::string> roads =
-      testing::DataFile(name == "germany" ? "roads/de-etisplus-impact-graph.graphml" : "osm/heidelberg-ors.osm.pbf");
-  std::string path;
-  if (stations && roads) {
-    path = (std::filesystem::temp_directory_path() /
-            ("evr_server_router_test_" + name + "_" + std::to_string(::getpid()) + ".evr"))
-               .string();
-    const std::string cmd = std::string(EVR_PREPARE_BINARY) + " --roads '" + *roads + "' --stations '" + *stations +
-                            "' --max-snap-km 2 --no-progress --log-level warn" +
-                            (name == "germany" ? " --profile autobahn" : "") + " --out '" + path + "' >/dev/null";
-    if (std::system(cmd.c_str()) != 0) path.clear();
-  }
-  done[name] = path;
-  return path;
-}
-
-// Removes the prepared files at exit.
-struct Cleanup {
-  ~Cleanup() {
-    for (const char* name : {"germany", "heidelberg"}) {
-      std::filesystem::remove(std::filesystem::temp_directory_path() / (std::string("evr_server_router_test_") + name +
-                                                                        "_" + std::to_string(::getpid()) + ".evr"));
-    }
-  }
-} cleanup;
-
-#define EVR_REQUIRE_DATASET(var, name)                                     \
-  const std::string var = PreparedDataSet(name);                           \
-  if (var.empty()) {                                                       \
-    WARN("skipped: the " << name << " inputs are not under EVR_DATA_DIR"); \
-    return;                                                                \
-  }
-
-std::unique_ptr<grpc::ClientContext> Ctx(int timeout_ms = 60'000) {
-  auto ctx = std::make_unique<grpc::ClientContext>();
-  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(timeout_ms));
-  return ctx;
-}
-
-struct Router {
-  std::unique_ptr<RouterServer> server;
-  std::shared_ptr<grpc::Channel> channel;
-  std::unique_ptr<pb::Router::Stub> stub;
-
-  explicit Router(const std::string& dataset, const std::string& csdb = "", int threads = 2,
-                  std::vector<std::string> csdb_allow = {}) {
-    RouterServerOptions o;
-    o.listen = "127.0.0.1:0";
-    o.dataset = dataset;
-    o.csdb = csdb;
-    o.csdb_allow = std::move(csdb_allow);
-    o.threads = threads;
-    auto started = RouterServer::Start(o);
-    REQUIRE(started.ok());
-    server = *std::move(started);
-    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials());
-    stub = pb::Router::NewStub(channel);
-  }
-  const RoutingData& data() const { return server->data(); }
-};
+using testing::DeadlineContext;
+using Router = testing::InProcessRouter;
 
 struct Csdb {
   std::unique_ptr<csdb::Database> db;
@@ -188,14 +126,14 @@ pb::PlanChargingRouteRequest PlanReq(LatLon from, LatLon to, double battery, pb:
 
 grpc::StatusCode Code(Router& r, const pb::PlanChargingRouteRequest& req, std::string* message = nullptr) {
   pb::PlanChargingRouteResponse resp;
-  const grpc::Status s = r.stub->PlanChargingRoute(Ctx().get(), req, &resp);
+  const grpc::Status s = r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp);
   if (message) *message = s.error_message();
   return s.error_code();
 }
 
 grpc::StatusCode ParetoCode(Router& r, const pb::ComputeParetoRoutesRequest& req, std::string* message = nullptr) {
   pb::ComputeParetoRoutesResponse resp;
-  const grpc::Status s = r.stub->ComputeParetoRoutes(Ctx().get(), req, &resp);
+  const grpc::Status s = r.stub->ComputeParetoRoutes(DeadlineContext().get(), req, &resp);
   if (message) *message = s.error_message();
   return s.error_code();
 }
@@ -216,12 +154,12 @@ std::vector<uint32_t> RoadNodes(const RoadNetworkView& n, size_t count, uint32_t
 
 TEST_CASE("GetDatasetInfo describes the mapped data set", "[router_server]") {
   for (const char* name : {"heidelberg", "germany"}) {
-    EVR_REQUIRE_DATASET(path, name);
+    EVR_REQUIRE_ROUTER_DATASET(path, name, "");
     Router r(path);
     pb::GetDatasetInfoRequest req;
     req.set_include_stations(true);
     pb::DatasetInfo info;
-    REQUIRE(r.stub->GetDatasetInfo(Ctx().get(), req, &info).ok());
+    REQUIRE(r.stub->GetDatasetInfo(DeadlineContext().get(), req, &info).ok());
     const RoadNetworkView& n = r.data().network;
     CHECK(info.path() == path);
     CHECK(info.nodes() == n.node_count());
@@ -241,14 +179,14 @@ TEST_CASE("GetDatasetInfo describes the mapped data set", "[router_server]") {
       CHECK(info.bbox_max().lng() >= FromFixed(n.node_coord[st.node()]).lon);
     }
     req.set_include_stations(false);
-    REQUIRE(r.stub->GetDatasetInfo(Ctx().get(), req, &info).ok());
+    REQUIRE(r.stub->GetDatasetInfo(DeadlineContext().get(), req, &info).ok());
     CHECK(info.station_list_size() == 0);
   }
 }
 
 TEST_CASE("ComputeParetoRoutes equals the core's Pareto sets, with geometry", "[router_server]") {
   for (const char* name : {"heidelberg", "germany"}) {
-    EVR_REQUIRE_DATASET(path, name);
+    EVR_REQUIRE_ROUTER_DATASET(path, name, "");
     Router r(path);
     const RoadNetworkView& n = r.data().network;
     ParetoRouter core(r.data());
@@ -261,7 +199,7 @@ TEST_CASE("ComputeParetoRoutes equals the core's Pareto sets, with geometry", "[
       req.mutable_geometry()->set_nodes(true);
       req.mutable_geometry()->set_geojson(i == 0);
       pb::ComputeParetoRoutesResponse resp;
-      REQUIRE(r.stub->ComputeParetoRoutes(Ctx().get(), req, &resp).ok());
+      REQUIRE(r.stub->ComputeParetoRoutes(DeadlineContext().get(), req, &resp).ok());
       const std::vector<ParetoRoute> want = core.Routes(nodes[i], nodes[i + 1], kInfDistance, 0, true);
       REQUIRE(resp.routes_size() == static_cast<int>(want.size()));
       CHECK(resp.origin().node() == nodes[i]);
@@ -291,7 +229,7 @@ TEST_CASE("ComputeParetoRoutes equals the core's Pareto sets, with geometry", "[
         req.set_energy_budget_kwh(static_cast<double>(want.back().cost.energy_mwh) / 1e6);
         req.clear_geometry();
         resp.Clear();
-        REQUIRE(r.stub->ComputeParetoRoutes(Ctx().get(), req, &resp).ok());
+        REQUIRE(r.stub->ComputeParetoRoutes(DeadlineContext().get(), req, &resp).ok());
         REQUIRE(resp.routes_size() >= 1);
         CHECK(resp.routes(resp.routes_size() - 1).energy_kwh() ==
               Approx(static_cast<double>(want.back().cost.energy_mwh) / 1e6));
@@ -302,7 +240,7 @@ TEST_CASE("ComputeParetoRoutes equals the core's Pareto sets, with geometry", "[
 }
 
 TEST_CASE("PlanChargingRoute equals the core's plan for every strategy", "[router_server]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Router r(path);
   Planner core(r.data(), StationDistances::Build(r.data(), 1));
   const pb::Strategy strategies[] = {pb::STRATEGY_ADAPTIVE,    pb::STRATEGY_MIN_CHARGE, pb::STRATEGY_CHARGE_80,
@@ -313,7 +251,7 @@ TEST_CASE("PlanChargingRoute equals the core's plan for every strategy", "[route
       pb::PlanChargingRouteRequest req = PlanReq(from, to, 40, strategy);
       req.mutable_geometry()->set_polyline(true);
       pb::PlanChargingRouteResponse resp;
-      REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+      REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp).ok());
       PlanRequest want_req;
       want_req.origin = resp.origin().node();
       want_req.destination = resp.destination().node();
@@ -347,7 +285,7 @@ TEST_CASE("PlanChargingRoute equals the core's plan for every strategy", "[route
 }
 
 TEST_CASE("A station origin means the car stands there and filters exclude stations", "[router_server]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Router r(path);
   const RoadNetworkView& n = r.data().network;
   Planner core(r.data(), StationDistances::Build(r.data(), 1));
@@ -355,7 +293,7 @@ TEST_CASE("A station origin means the car stands there and filters exclude stati
   req.mutable_origin()->set_station("stations/0");
   req.mutable_vehicle()->set_initial_soc(0.1);
   pb::PlanChargingRouteResponse resp;
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp).ok());
   PlanRequest want_req;
   want_req.origin_station = 0;
   want_req.destination = resp.destination().node();
@@ -371,13 +309,13 @@ TEST_CASE("A station origin means the car stands there and filters exclude stati
   // Only stations of at least 300 kW, and not the first one used without the filter.
   req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
   resp.Clear();
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp).ok());
   REQUIRE(resp.stops_size() > 0);
   const std::string first = resp.stops(0).station();
   req.mutable_station_filter()->set_min_power_kw(300);
   req.mutable_station_filter()->add_exclude_stations(first);
   resp.Clear();
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp).ok());
   for (const pb::Stop& s : resp.stops()) {
     CHECK(s.max_power_kw() >= 300);
     CHECK(s.station() != first);
@@ -385,7 +323,7 @@ TEST_CASE("A station origin means the car stands there and filters exclude stati
 }
 
 TEST_CASE("Bad requests get the documented status codes", "[router_server]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Router r(path);
   const auto invalid = grpc::StatusCode::INVALID_ARGUMENT;
   pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
@@ -500,7 +438,7 @@ TEST_CASE("Bad requests get the documented status codes", "[router_server]") {
 }
 
 TEST_CASE("Health is SERVING and reflection lists the Router", "[router_server]") {
-  EVR_REQUIRE_DATASET(path, "heidelberg");
+  EVR_REQUIRE_ROUTER_DATASET(path, "heidelberg", "");
   Router r(path);
   // grpc.health.v1.HealthCheckRequest{service}: field 1, length-delimited; answer status = 1.
   const std::string service = "evr.router.v1.Router";
@@ -518,12 +456,12 @@ TEST_CASE("Health is SERVING and reflection lists the Router", "[router_server]"
   // After Shutdown the port no longer answers.
   r.server->Shutdown(std::chrono::milliseconds(100));
   pb::DatasetInfo info;
-  CHECK(r.stub->GetDatasetInfo(Ctx(2000).get(), pb::GetDatasetInfoRequest(), &info).error_code() ==
+  CHECK(r.stub->GetDatasetInfo(DeadlineContext(2000).get(), pb::GetDatasetInfoRequest(), &info).error_code() ==
         grpc::StatusCode::UNAVAILABLE);
 }
 
 TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Csdb csdb(path);
   // With waits from a CSDB without wait profiles a Germany plan makes hundreds of EstimateWaits
   // calls: long enough.
@@ -534,9 +472,9 @@ TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
   req.mutable_csdb()->set_now(kDepart);
   const uint64_t before = r.server->service().interrupted_searches();
   pb::PlanChargingRouteResponse resp;
-  grpc::Status s = r.stub->PlanChargingRoute(Ctx(1).get(), req, &resp);
+  grpc::Status s = r.stub->PlanChargingRoute(DeadlineContext(1).get(), req, &resp);
   CHECK(s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
-  s = r.stub->PlanChargingRoute(Ctx(5).get(), req, &resp);
+  s = r.stub->PlanChargingRoute(DeadlineContext(5).get(), req, &resp);
   CHECK(s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
 
   // A client that gives up: the server's search sees the cancellation.
@@ -553,7 +491,7 @@ TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
   // The one worker is free again and answers in full.
   resp.Clear();
   const auto start = std::chrono::steady_clock::now();
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp).ok());
   const auto full_ms =
       std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
   CHECK(resp.stats().csdb_calls() > 10);
@@ -562,7 +500,7 @@ TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
   // midway: the server counts the interrupted search.
   const uint64_t mid = r.server->service().interrupted_searches();
   const int quarter_ms = static_cast<int>(std::max<int64_t>(10, full_ms / 4));
-  s = r.stub->PlanChargingRoute(Ctx(quarter_ms).get(), req, &resp);
+  s = r.stub->PlanChargingRoute(DeadlineContext(quarter_ms).get(), req, &resp);
   CHECK(s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
   for (int i = 0; i < 200 && r.server->service().interrupted_searches() < mid + 1; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -574,14 +512,14 @@ TEST_CASE("Deadlines and cancellation stop long searches", "[router_server]") {
 
 TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAILABLE or a flagged fallback",
           "[router_server]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Csdb csdb(path);
   Router r(path, csdb.address, 2, {"127.0.0.1:1"});  // allowed, but no CSDB listens there
   pb::PlanChargingRouteRequest req = PlanReq(kHamburg, kMunich, 40, pb::STRATEGY_ADAPTIVE);
   req.mutable_csdb()->set_enabled(true);
   req.mutable_csdb()->set_now(kDepart);
   pb::PlanChargingRouteResponse free_plan;
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &free_plan).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &free_plan).ok());
   REQUIRE(free_plan.stops_size() > 0);
   CHECK(free_plan.totals().waiting_s() == 0);
   CHECK(free_plan.stats().csdb_calls() >= 1);
@@ -602,10 +540,10 @@ TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAI
     stop->set_charging_duration(3600);
   }
   cpb::AnnounceStopsResponse announced;
-  REQUIRE(csdb.stub->AnnounceStops(Ctx().get(), announce, &announced).ok());
+  REQUIRE(csdb.stub->AnnounceStops(DeadlineContext().get(), announce, &announced).ok());
 
   pb::PlanChargingRouteResponse busy_plan;
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &busy_plan).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &busy_plan).ok());
   bool waits_there = false, avoided = true;
   for (const pb::Stop& s : busy_plan.stops()) {
     if (s.station() == first.station()) {
@@ -618,7 +556,7 @@ TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAI
   // Asked through the server's default CSDB or an explicit address: the same answer.
   req.mutable_csdb()->set_address(csdb.address);
   pb::PlanChargingRouteResponse explicit_plan;
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &explicit_plan).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &explicit_plan).ok());
   CHECK(explicit_plan.totals().total_s() == busy_plan.totals().total_s());
 
   // An unknown scenario is the request's mistake.
@@ -633,7 +571,7 @@ TEST_CASE("Waits from the CSDB change the plan and an unreachable CSDB is UNAVAI
   CHECK_THAT(message, Catch::Contains("CSDB"));
   req.mutable_csdb()->set_fallback_to_zero_waits(true);
   pb::PlanChargingRouteResponse fallback;
-  REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &fallback).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &fallback).ok());
   CHECK(fallback.waits_fallback());
   CHECK(fallback.totals().total_s() == Approx(free_plan.totals().total_s()));
   CHECK(fallback.totals().waiting_s() == 0);
@@ -671,7 +609,7 @@ void FillCsdb(csdb::Database& db) {
 }
 
 TEST_CASE("Waits from wait profiles equal per-batch EstimateWaits, in one CSDB call", "[router_server][profile]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Csdb csdb(path);
   FillCsdb(*csdb.db);
   Router r(path, csdb.address);
@@ -695,7 +633,7 @@ TEST_CASE("Waits from wait profiles equal per-batch EstimateWaits, in one CSDB c
     req.mutable_csdb()->set_use_statistics(trip.stats);
     if (trip.stats) req.mutable_csdb()->set_scenario("stats");
     pb::PlanChargingRouteResponse resp;
-    REQUIRE(r.stub->PlanChargingRoute(Ctx().get(), req, &resp).ok());
+    REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp).ok());
     CHECK(resp.stats().csdb_calls() == 1);
 
     PlanRequest plan_req;
@@ -761,7 +699,7 @@ TEST_CASE("Waits from wait profiles equal per-batch EstimateWaits, in one CSDB c
 
 TEST_CASE("Wait profiles: questions beyond the window widen it, and CSDB errors keep their meaning",
           "[router_server][profile]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Csdb csdb(path);
   FillCsdb(*csdb.db);
   CsdbOracle::Options o;
@@ -837,7 +775,7 @@ TEST_CASE("Wait profiles: questions beyond the window widen it, and CSDB errors 
 }
 
 TEST_CASE("16 concurrent clients get the answers of sequential calls", "[router_server]") {
-  EVR_REQUIRE_DATASET(path, "germany");
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   Router r(path, "", 4);
   const RoadNetworkView& n = r.data().network;
   const std::vector<uint32_t> nodes = RoadNodes(n, 16, 11);
@@ -860,13 +798,13 @@ TEST_CASE("16 concurrent clients get the answers of sequential calls", "[router_
   // The answers without their timings.
   const auto plan_key = [&](size_t i, std::string* key) {
     pb::PlanChargingRouteResponse resp;
-    const grpc::Status s = r.stub->PlanChargingRoute(Ctx().get(), plan_req(i), &resp);
+    const grpc::Status s = r.stub->PlanChargingRoute(DeadlineContext().get(), plan_req(i), &resp);
     resp.mutable_stats()->clear_search_ms();
     *key = std::to_string(static_cast<int>(s.error_code())) + resp.SerializeAsString();
   };
   const auto pareto_key = [&](size_t i, std::string* key) {
     pb::ComputeParetoRoutesResponse resp;
-    const grpc::Status s = r.stub->ComputeParetoRoutes(Ctx().get(), pareto_req(i), &resp);
+    const grpc::Status s = r.stub->ComputeParetoRoutes(DeadlineContext().get(), pareto_req(i), &resp);
     resp.mutable_stats()->clear_search_ms();
     *key = std::to_string(static_cast<int>(s.error_code())) + resp.SerializeAsString();
   };

@@ -15,29 +15,11 @@ namespace {
 namespace pb = ::evr::router::v1;
 using testing::DeadlineContext;
 using testing::InProcessRouter;
-using testing::PreparedRouterDataSet;
 
-constexpr double kDepart = 1'700'000'000;
 constexpr char kDataSetModel[] = "B(v) = 0.05 + v^2/90000 + 2/v kWh/km";  // what evr-prepare uses
 
-pb::PlanChargingRouteRequest HamburgMunich() {
-  pb::PlanChargingRouteRequest req;
-  req.mutable_origin()->mutable_location()->set_lat(53.55);
-  req.mutable_origin()->mutable_location()->set_lng(9.99);
-  req.mutable_destination()->mutable_location()->set_lat(48.14);
-  req.mutable_destination()->mutable_location()->set_lng(11.58);
-  req.set_departure_time(kDepart);
-  req.mutable_vehicle()->set_battery_kwh(40);
-  req.mutable_csdb()->set_enabled(false);
-  return req;
-}
-
 TEST_CASE("Vehicle.energy: the data set's B(v) is accepted, any other is INVALID_ARGUMENT", "[router_server]") {
-  const std::string path = PreparedRouterDataSet("germany");
-  if (path.empty()) {
-    WARN("skipped: the germany inputs are not under EVR_DATA_DIR");
-    return;
-  }
+  EVR_REQUIRE_ROUTER_DATASET(path, "germany", "");
   InProcessRouter r(path);
 
   pb::DatasetInfo info;
@@ -48,15 +30,15 @@ TEST_CASE("Vehicle.energy: the data set's B(v) is accepted, any other is INVALID
   CHECK(info.energy_model().speed_numerator() == 2);
 
   pb::PlanChargingRouteResponse unset;
-  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), HamburgMunich(), &unset).ok());
+  REQUIRE(r.stub->PlanChargingRoute(DeadlineContext().get(), testing::HamburgMunichWithoutWaits(), &unset).ok());
   REQUIRE(unset.totals().energy_kwh() > 0);
 
   SECTION("the data set's coefficients, in full or in part, plan the same trip") {
-    pb::PlanChargingRouteRequest full = HamburgMunich();
+    pb::PlanChargingRouteRequest full = testing::HamburgMunichWithoutWaits();
     *full.mutable_vehicle()->mutable_energy() = info.energy_model();
-    pb::PlanChargingRouteRequest part = HamburgMunich();
+    pb::PlanChargingRouteRequest part = testing::HamburgMunichWithoutWaits();
     part.mutable_vehicle()->mutable_energy()->set_drag_divisor(90000);
-    pb::PlanChargingRouteRequest empty = HamburgMunich();
+    pb::PlanChargingRouteRequest empty = testing::HamburgMunichWithoutWaits();
     empty.mutable_vehicle()->mutable_energy();  // present, every field unset
     for (const pb::PlanChargingRouteRequest* req : {&full, &part, &empty}) {
       pb::PlanChargingRouteResponse resp;
@@ -77,7 +59,7 @@ TEST_CASE("Vehicle.energy: the data set's B(v) is accepted, any other is INVALID
     more_numerator.set_speed_numerator(2.5);
     for (const pb::EnergyCoefficients* e : {&tiny_drag, &huge_constant, &half_constant, &more_numerator}) {
       CAPTURE(e->ShortDebugString());
-      pb::PlanChargingRouteRequest req = HamburgMunich();
+      pb::PlanChargingRouteRequest req = testing::HamburgMunichWithoutWaits();
       *req.mutable_vehicle()->mutable_energy() = *e;
       pb::PlanChargingRouteResponse resp;
       const grpc::Status s = r.stub->PlanChargingRoute(DeadlineContext().get(), req, &resp);

@@ -14,8 +14,8 @@
 #include "router/base/geo.h"
 #include "router/search/pareto_router.h"
 #include "router/tools/flags.h"
-#include "server/router_server.h"
 #include "tests/bench/bench.h"
+#include "tests/bench/loopback_router.h"
 
 namespace evr::bench {
 namespace {
@@ -161,16 +161,9 @@ int ParetoRpcBench(const std::vector<std::string>& args) {
   if (std::optional<int> rc = flags.Parse(args)) return *rc;
   if (o.dataset.empty()) return flags.UsageError("need --dataset FILE");
   o.reference = !no_reference;
-  server::RouterServerOptions options;
-  options.listen = "127.0.0.1:0";
-  options.dataset = o.dataset;
-  options.threads = 1;
-  absl::StatusOr<std::unique_ptr<server::RouterServer>> started = server::RouterServer::Start(options);
-  if (!started.ok()) {
-    std::fprintf(stderr, "%s\n", std::string(started.status().message()).c_str());
-    return 1;
-  }
-  server::RouterServer& srv = **started;
+  const std::unique_ptr<server::RouterServer> started = StartLoopbackRouter(o.dataset, 1);
+  if (!started) return 1;
+  server::RouterServer& srv = *started;
   const RoutingData& data = srv.data();
   Figure("station sets budget", static_cast<double>(StationSetsBudget(data)) / 1e6, "kWh");
   auto stub = pb::Router::NewStub(

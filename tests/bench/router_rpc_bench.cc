@@ -15,8 +15,8 @@
 #include "router/planner/planner.h"
 #include "router/planner/station_distances.h"
 #include "router/tools/flags.h"
-#include "server/router_server.h"
 #include "tests/bench/bench.h"
+#include "tests/bench/loopback_router.h"
 
 namespace evr::bench {
 namespace {
@@ -105,15 +105,9 @@ int RouterBench(const std::vector<std::string>& args) {
   flags.Value("--calls", "N", "calls per level (default 200)", IntIn(&calls, 1, 10'000'000));
   if (std::optional<int> rc = flags.Parse(args)) return *rc;
   if (path.empty()) return flags.UsageError("need --dataset FILE [--calls N > 0]");
-  server::RouterServerOptions options;
-  options.listen = "127.0.0.1:0";
-  options.dataset = path;
-  absl::StatusOr<std::unique_ptr<server::RouterServer>> started = server::RouterServer::Start(options);
-  if (!started.ok()) {
-    std::fprintf(stderr, "%s\n", std::string(started.status().message()).c_str());
-    return 1;
-  }
-  server::RouterServer& srv = **started;
+  const std::unique_ptr<server::RouterServer> started = StartLoopbackRouter(path);
+  if (!started) return 1;
+  server::RouterServer& srv = *started;
   const RoutingData& data = srv.data();
   const auto pairs = Pairs(data.network, static_cast<size_t>(calls));
   Figure("router threads", srv.service().threads(), "threads");

@@ -57,37 +57,32 @@ int ComparePlans(const RoutingData& with_pairs, const RoutingData& trees_only, u
   return with_stops;
 }
 
-TEST_CASE("Planner: station pairs give the plans of station trees on random networks", "[planner][pairs]") {
+// On random networks seeds first..last: plans with station pairs (100 kWh) and trees of
+// `tree_budget_mwh` against plans with 100 kWh trees alone; returns how many plans stop to charge.
+int ComparePairsOnRandomNetworks(uint32_t first, uint32_t last, uint64_t tree_budget_mwh) {
   int with_stops = 0;
-  for (uint32_t seed = 41; seed <= 43; ++seed) {
+  for (uint32_t seed = first; seed <= last; ++seed) {
     const RoadNetwork network = testing::RandomNetwork(seed, 10, 10);
     const std::vector<float> caps = SpeedLevelCaps(*BuiltinProfile("autobahn"));
     auto pairs =
-        testing::PrepareRouting(network, caps, "planner_pairs" + std::to_string(seed), 100'000'000, 100'000'000);
+        testing::PrepareRouting(network, caps, "planner_pairs" + std::to_string(seed), tree_budget_mwh, 100'000'000);
     auto trees = testing::PrepareRouting(network, caps, "planner_trees" + std::to_string(seed), 100'000'000);
     REQUIRE(pairs != nullptr);
     REQUIRE(trees != nullptr);
     with_stops += ComparePlans(pairs->data, trees->data, seed, 20, 0.4, 2.0);
   }
-  CHECK(with_stops > 50);
+  return with_stops;
 }
 
-// As on the generated country: pairs for the station legs, trees far smaller than the batteries,
-// so the ends' legs come from the trees only when their set holds the fastest route, and from
-// searches otherwise. The plans are those of full trees.
+TEST_CASE("Planner: station pairs give the plans of station trees on random networks", "[planner][pairs]") {
+  CHECK(ComparePairsOnRandomNetworks(41, 43, 100'000'000) > 50);
+}
+
+// As on the generated country: pairs for the station legs and trees far smaller than the
+// batteries, so most of the ends' legs come from searches (BOA*, backward out of the origin
+// where a core makes it the node-pair search). The plans are those of full trees.
 TEST_CASE("Planner: small trees with station pairs give the plans of full trees", "[planner][pairs]") {
-  int with_stops = 0;
-  for (uint32_t seed = 45; seed <= 46; ++seed) {
-    const RoadNetwork network = testing::RandomNetwork(seed, 10, 10);
-    const std::vector<float> caps = SpeedLevelCaps(*BuiltinProfile("autobahn"));
-    auto small =
-        testing::PrepareRouting(network, caps, "planner_small_trees" + std::to_string(seed), 300'000, 100'000'000);
-    auto full = testing::PrepareRouting(network, caps, "planner_full_trees" + std::to_string(seed), 100'000'000);
-    REQUIRE(small != nullptr);
-    REQUIRE(full != nullptr);
-    with_stops += ComparePlans(small->data, full->data, seed, 20, 0.4, 2.0);
-  }
-  CHECK(with_stops > 30);
+  CHECK(ComparePairsOnRandomNetworks(45, 46, 300'000) > 30);
 }
 
 TEST_CASE("Planner: station pairs give the plans of station trees on the Germany skeleton", "[planner][pairs][real]") {

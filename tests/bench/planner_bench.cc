@@ -1,11 +1,13 @@
 // evr-bench planner: plan latency for random long trips, per strategy, with no and with a
 // synthetic waiting oracle.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_split.h"
@@ -35,6 +37,7 @@ class SyntheticOracle final : public WaitingOracle {
 int BenchPlanner(const std::vector<std::string>& args) {
   std::string path, strategy_list, dump_path;
   int trips = 200;
+  int only_trip = -1;
   double min_km = 450, max_km = 550;
   Flags flags("evr-bench planner", BenchUsage("planner"));
   flags.String("--dataset", "FILE", &path, "the data set (required)");
@@ -45,6 +48,9 @@ int BenchPlanner(const std::vector<std::string>& args) {
   // so that a change meant to keep plans identical can be checked with diff.
   flags.String("--strategies", "S,..", &strategy_list, "only these strategies (default all six)");
   flags.String("--dump", "FILE", &dump_path, "one line per plan, for diff");
+  // --trip I: plan only the I-th of the drawn trips (the same draw as without it), e.g. to profile
+  // the slowest one, which the run names on stderr.
+  flags.Value("--trip", "I", "plan only trip I of the draw (default all)", IntIn(&only_trip, 0, 10'000'000));
   if (std::optional<int> rc = flags.Parse(args)) return *rc;
   std::vector<Strategy> strategies;
   for (Strategy s : {Strategy::kAdaptive, Strategy::kMinCharge, Strategy::kCharge80, Strategy::kFullCharge,
@@ -105,9 +111,11 @@ int BenchPlanner(const std::vector<std::string>& args) {
        {std::pair<const char*, const WaitingOracle*>{"zero", &zero}, {"synthetic", &synthetic}}) {
     for (Strategy strategy : strategies) {
       std::vector<double> ms, cpu_ms;
+      std::vector<std::pair<double, size_t>> by_time;  // (ms, trip), for the slowest on stderr
       double evaluations = 0, expanded = 0, considered = 0, total_h = 0;
       int reachable = 0;
       for (size_t i = 0; i < requests.size(); ++i) {
+        if (only_trip >= 0 && i != static_cast<size_t>(only_trip)) continue;
         PlanRequest r = requests[i];
         r.strategy = strategy;
         Stopwatch w;
@@ -115,6 +123,7 @@ int BenchPlanner(const std::vector<std::string>& args) {
         absl::StatusOr<Plan> plan = planner.PlanTrip(r, *oracle);
         cpu_ms.push_back(cpu.Seconds() * 1000);
         ms.push_back(w.Seconds() * 1000);
+        by_time.emplace_back(ms.back(), i);
         if (dump) {
           std::fprintf(dump.get(), "%s %s %zu", StrategyName(strategy), oracle_name, i);
           if (plan.ok() && plan->status == PlanStatus::kOk) {
@@ -134,6 +143,10 @@ int BenchPlanner(const std::vector<std::string>& args) {
         total_h += plan->total_s / 3600;
       }
       const std::string name = std::string(StrategyName(strategy)) + " " + oracle_name;
+      std::sort(by_time.rbegin(), by_time.rend());
+      for (size_t k = 0; k < std::min<size_t>(3, by_time.size()); ++k) {
+        std::fprintf(stderr, "slowest %s: trip %zu, %.1f ms\n", name.c_str(), by_time[k].second, by_time[k].first);
+      }
       if (strategy == Strategy::kAdaptive && std::string(oracle_name) == "zero") {
         Figure("plan median", Percentile(ms, 50), "ms");
         Figure("plan p99", Percentile(ms, 99), "ms");
@@ -154,7 +167,7 @@ int BenchPlanner(const std::vector<std::string>& args) {
   return 0;
 }
 
-EVR_BENCH("planner", "--dataset FILE [--trips N] [--min-km KM] [--max-km KM] [--strategies S,..] [--dump FILE]",
+EVR_BENCH("planner", "--dataset FILE [--trips N] [--min-km KM] [--max-km KM] [--strategies S,..] [--dump FILE] [--trip I]",
           BenchPlanner);
 
 }  // namespace

@@ -167,7 +167,8 @@ int BenchPlanner(const std::vector<std::string>& args) {
   return 0;
 }
 
-EVR_BENCH("planner", "--dataset FILE [--trips N] [--min-km KM] [--max-km KM] [--strategies S,..] [--dump FILE] [--trip I]",
+EVR_BENCH("planner",
+          "--dataset FILE [--trips N] [--min-km KM] [--max-km KM] [--strategies S,..] [--dump FILE] [--trip I]",
           BenchPlanner);
 
 }  // namespace

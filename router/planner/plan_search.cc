@@ -214,7 +214,7 @@ absl::Status Planner::PlanSearch::EvaluateEstimates(const PlannerOpenList::Entry
   uint32_t head = top.node, parent = top.parent;
   for (size_t taken = 0;;) {
     const Expansion e = ExpansionOf(parent);
-    exact_routes_ = EdgeRoutes(parent, head, e.budget, false);
+    exact_routes_ = EdgeRoutes(parent, head, e.budget, false, TimeCapMs(e, head, labels_[head].g));
     if (!interrupted_.ok()) return interrupted_;
     ++stats_.exact_evaluations;
     Collect(e, head, exact_routes_, false, labels_[head].g);
@@ -326,7 +326,7 @@ void Planner::PlanSearch::AddEdges(const Expansion& e, uint64_t dest_energy, uin
 // Without lazy evaluation: the edge e.u -> w on its Pareto set. An interrupt shows in
 // interrupted_, which Expand checks once all edges are collected.
 void Planner::PlanSearch::EvaluateExactly(const Expansion& e, uint32_t w) {
-  exact_routes_ = EdgeRoutes(e.u, w, e.budget, false);
+  exact_routes_ = EdgeRoutes(e.u, w, e.budget, false, TimeCapMs(e, w, labels_[w].g));
   ++stats_.exact_evaluations;
   Collect(e, w, exact_routes_, false, labels_[w].g);
 }
@@ -343,6 +343,23 @@ Planner::PlanSearch::Expansion Planner::PlanSearch::ExpansionOf(uint32_t u) cons
   e.ready_s = lu.arrival_s + lu.wait_s;
   e.from_node = e.at_station ? planner_.station_nodes_[u] : origin_node_;
   return e;
+}
+
+// Two reasons to stop an edge's search at a drive time, each a millisecond over against rounding:
+// - Collect drops every route with g_ready + drive >= limit (the head's label only improves
+//   until Collect runs, so a cap taken before the search still holds there);
+// - a label at w with g + h(w) above the destination's g would come off the open list only after
+//   the destination, which ends the search, and g >= g_ready + drive (charging, wait and the
+//   placeholder add). The destination's g only falls, so that cap holds too.
+uint64_t Planner::PlanSearch::TimeCapMs(const Expansion& e, uint32_t w, double limit) const {
+  const double g_ready = e.ready_s - request_.departure_s;
+  double cap_s = limit - g_ready;
+  if (const double dest_g = labels_[destination()].g; w != destination() && dest_g != kInf) {
+    cap_s = std::min(cap_s, dest_g - heuristic_s_[w] - g_ready);
+  }
+  const double cap_ms = cap_s * 1000;
+  if (!(cap_ms < 1e15)) return kInfDistance;  // no limit yet (or none that fits)
+  return cap_ms <= 0 ? 0 : static_cast<uint64_t>(std::ceil(cap_ms)) + 1;
 }
 
 // What to charge to at e.u before driving a route that uses `used` of the battery to w, by the
@@ -489,7 +506,7 @@ std::string Planner::PlanSearch::UnreachableReason() {
 }
 
 std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t to, uint64_t budget_mwh,
-                                                         bool with_paths) {
+                                                         bool with_paths, uint64_t max_time_ms) {
   ++stats_.pareto_queries;
   ParetoRouter& router = planner_.router_;
   const std::vector<StationTreesView>& trees = planner_.data_.trees;
@@ -509,10 +526,10 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
     routes = router.RoutesToTrees(from, destination_trees_, budget_mwh);
   } else if (from == origin() && to != destination() && !with_paths) {
     // Every leg out of the origin shares its source: one pair of bound sweeps from it serves them.
-    routes = router.RoutesFromSource(origin_node_, NodeOf(to), budget_mwh);
+    routes = router.RoutesFromSource(origin_node_, NodeOf(to), budget_mwh, max_time_ms);
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   } else {
-    routes = router.Routes(NodeOf(from), NodeOf(to), budget_mwh, 0, with_paths);
+    routes = router.Routes(NodeOf(from), NodeOf(to), budget_mwh, 0, with_paths, max_time_ms);
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   }
   std::erase_if(routes, [&](const ParetoRoute& r) { return r.cost.energy_mwh > budget_mwh; });

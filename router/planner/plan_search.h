@@ -97,7 +97,11 @@ class Planner::PlanSearch {
   void Flush();
 
   // Pareto routes of the edge from -> to within `budget_mwh`; on an interrupt, interrupted_ is set.
-  std::vector<ParetoRoute> EdgeRoutes(uint32_t from, uint32_t to, uint64_t budget_mwh, bool with_paths);
+  // With `max_time_ms`, at least its routes of at most that time (see TimeCapMs).
+  std::vector<ParetoRoute> EdgeRoutes(uint32_t from, uint32_t to, uint64_t budget_mwh, bool with_paths,
+                                      uint64_t max_time_ms = kInfDistance);
+  // The longest drive on the edge e.u -> w whose label could still matter, given w's limit.
+  uint64_t TimeCapMs(const Expansion& e, uint32_t w, double limit) const;
   bool MakeTrees(std::vector<SearchTree>& trees, std::optional<uint64_t>& made_budget, bool forward, uint32_t node,
                  uint64_t budget_mwh);
 

@@ -59,29 +59,33 @@ void BoaStarSearch::LowerBounds(uint32_t target, bool energy, uint64_t limit, st
 std::vector<ParetoPath> BoaStarSearch::Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh) {
   LowerBounds(target, true, energy_budget_mwh, &h_energy_);
   LowerBounds(target, false, kInfDistance, &h_time_);
-  return Search<false>(source, target, energy_budget_mwh, h_time_, h_energy_);
+  return Search<false>(source, target, energy_budget_mwh, h_time_, h_energy_, kInfDistance);
 }
 
 std::vector<ParetoPath> BoaStarSearch::RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                      std::span<const uint64_t> time_bound,
-                                                     std::span<const uint64_t> energy_bound) {
-  return Search<false>(source, target, energy_budget_mwh, time_bound, energy_bound);
+                                                     std::span<const uint64_t> energy_bound,
+                                                     uint64_t max_time_ms) {
+  return Search<false>(source, target, energy_budget_mwh, time_bound, energy_bound, max_time_ms);
 }
 
 std::vector<ParetoPath> BoaStarSearch::RunBackwardWithBounds(uint32_t source, uint32_t target,
                                                              uint64_t energy_budget_mwh,
                                                              std::span<const uint64_t> time_from_source,
-                                                             std::span<const uint64_t> energy_from_source) {
-  return Search<true>(target, source, energy_budget_mwh, time_from_source, energy_from_source);
+                                                             std::span<const uint64_t> energy_from_source,
+                                                             uint64_t max_time_ms) {
+  return Search<true>(target, source, energy_budget_mwh, time_from_source, energy_from_source, max_time_ms);
 }
 
 template <bool kBackward>
 std::vector<ParetoPath> BoaStarSearch::Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
-                                              std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy) {
+                                              std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy,
+                                              uint64_t max_time_ms) {
   std::vector<uint32_t> found;
-  const bool packed = PackedOpen::Fits(0, energy_budget_mwh) &&
-                      SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, packed_open_, &found);
-  if (!packed) SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, wide_open_, &found);
+  const bool packed =
+      PackedOpen::Fits(0, energy_budget_mwh) &&
+      SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, max_time_ms, packed_open_, &found);
+  if (!packed) SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, max_time_ms, wide_open_, &found);
   if (!interrupted_.ok()) return {};
   std::vector<ParetoPath> paths;
   for (uint32_t index : found) {
@@ -99,7 +103,7 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t start, uint32_t goal, uin
 template <bool kBackward, typename OpenT>
 bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy,
-                               std::vector<OpenT>& open, std::vector<uint32_t>* found) {
+                               uint64_t max_time_ms, std::vector<OpenT>& open, std::vector<uint32_t>* found) {
   for (uint32_t v : touched_) settled_energy_[v] = kInfDistance;  // not O(n) per query
   touched_.clear();
   labels_.clear();
@@ -107,7 +111,7 @@ bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_bu
   found->clear();
   settled_ = 0;
   interrupted_ = absl::OkStatus();
-  if (h_time[start] == kInfDistance || h_energy[start] > energy_budget_mwh) return true;
+  if (h_time[start] == kInfDistance || h_time[start] > max_time_ms || h_energy[start] > energy_budget_mwh) return true;
   if (!OpenT::Fits(h_time[start], h_energy[start])) return false;
 
   // With consistent bounds, f = g + h never decreases along a path, so labels leave the heap in
@@ -149,6 +153,9 @@ bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_bu
           continue;
         }
         const uint64_t f_time = c.time_ms + h_time[w];
+        // A label's time at the goal is at least f_time: past the cap it can only give paths
+        // beyond it, and every label it could have dominated there is past the cap too.
+        if (f_time > max_time_ms) continue;
         if (!OpenT::Fits(f_time, f_energy)) return false;
         labels_.push_back({c, w, top.label, {a, k}});
         open.push_back(OpenT::Make(f_time, f_energy, static_cast<uint32_t>(labels_.size() - 1)));

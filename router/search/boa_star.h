@@ -35,15 +35,19 @@ class BoaStarSearch {
   // from the CHs' one-to-all sweeps; kInfDistance where the target cannot be reached). They must
   // be consistent (bound(u) <= arc + bound(v) for every arc alternative), as exact distances on
   // each arc's least time and least energy are.
+  // With `max_time_ms`, only the set's paths of at most that time (its fastest part): BOA* settles
+  // labels in order of time plus bound, so it stops short of the rest without changing the part.
   std::vector<ParetoPath> RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                        std::span<const uint64_t> time_bound, std::span<const uint64_t> energy_bound);
+                                        std::span<const uint64_t> time_bound, std::span<const uint64_t> energy_bound,
+                                        uint64_t max_time_ms = kInfDistance);
 
   // The same set by BOA* on the reversed arcs, from the target towards the source, with lower
   // bounds on the time and energy from `source` to every node (e.g. the CHs' OneToAll): for many
   // queries sharing one source, whose bounds then serve them all. Same bound requirements.
   std::vector<ParetoPath> RunBackwardWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                 std::span<const uint64_t> time_from_source,
-                                                std::span<const uint64_t> energy_from_source);
+                                                std::span<const uint64_t> energy_from_source,
+                                                uint64_t max_time_ms = kInfDistance);
 
   // Polled every kInterruptPollSteps pops; once it reports a stop, Run returns nothing and
   // interrupted() says why until the next run. nullptr (the default): never stops.
@@ -86,11 +90,13 @@ class BoaStarSearch {
   // goal: packed entries when the budget allows, wide ones otherwise or after an overflow.
   template <bool kBackward>
   std::vector<ParetoPath> Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
-                                 std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy);
+                                 std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy,
+                                 uint64_t max_time_ms);
   // One search with entries of type OpenT; false when a key did not fit OpenT.
   template <bool kBackward, typename OpenT>
   bool SearchWith(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh, std::span<const uint64_t> h_time,
-                  std::span<const uint64_t> h_energy, std::vector<OpenT>& open, std::vector<uint32_t>* found);
+                  std::span<const uint64_t> h_energy, uint64_t max_time_ms, std::vector<OpenT>& open,
+                  std::vector<uint32_t>* found);
   // Backward Dijkstra from `target` on the least time (or energy) over each arc's alternatives,
   // settling only nodes within `limit` and, for time, only nodes whose energy bound fits the
   // budget: a node the bounds leave at infinity cannot be on a path within the budget.

@@ -56,15 +56,15 @@ void ParetoRouter::MapToBase(uint32_t level, std::vector<PathStep>* steps) const
 }
 
 std::vector<ParetoRoute> ParetoRouter::Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                              double epsilon, bool with_paths) {
-  if (epsilon == 0 && UsesBoaStar()) return BoaRoutes(source, target, energy_budget_mwh, with_paths);
+                                              double epsilon, bool with_paths, uint64_t max_time_ms) {
+  if (epsilon == 0 && UsesBoaStar()) return BoaRoutes(source, target, energy_budget_mwh, with_paths, max_time_ms);
   return ChRoutes(source, target, energy_budget_mwh, epsilon, with_paths);
 }
 
 // Each level's arcs are alternatives of the base arcs, so distances on the least time and the
 // least energy per arc (the two CHs) bound every level from below, consistently.
 std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                                 bool with_paths) {
+                                                 bool with_paths, uint64_t max_time_ms) {
   interrupted_ = absl::OkStatus();
   if (bounds_target_ != target) {
     time_bound_ = time_query_.AllToOne(target);
@@ -74,7 +74,8 @@ std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t targe
   std::vector<ParetoRoute> routes;
   for (uint32_t level = 0; level < levels_.size(); ++level) {
     BoaStarSearch& boa = Boa(level);
-    std::vector<ParetoPath> paths = boa.RunWithBounds(source, target, energy_budget_mwh, time_bound_, energy_bound_);
+    std::vector<ParetoPath> paths =
+        boa.RunWithBounds(source, target, energy_budget_mwh, time_bound_, energy_bound_, max_time_ms);
     if (!boa.interrupted().ok()) {
       interrupted_ = boa.interrupted();
       return {};
@@ -91,7 +92,10 @@ std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t targe
   return MergeLevels(std::move(routes));
 }
 
-std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh) {
+// A level's routes beyond max_time_ms cannot dominate the others' routes within it, so the merged
+// set cut at max_time_ms is the merge of the cut sets.
+std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                                        uint64_t max_time_ms) {
   if (!UsesBoaStar()) return ChRoutes(source, target, energy_budget_mwh, 0, false);
   interrupted_ = absl::OkStatus();
   if (bounds_source_ != source) {
@@ -103,7 +107,7 @@ std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_
   for (uint32_t level = 0; level < levels_.size(); ++level) {
     BoaStarSearch& boa = Boa(level);
     for (const ParetoPath& p :
-         boa.RunBackwardWithBounds(source, target, energy_budget_mwh, source_time_, source_energy_)) {
+         boa.RunBackwardWithBounds(source, target, energy_budget_mwh, source_time_, source_energy_, max_time_ms)) {
       routes.push_back({p.cost, level, {}});
     }
     if (!boa.interrupted().ok()) {

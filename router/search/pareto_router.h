@@ -36,13 +36,16 @@ class ParetoRouter {
 
   // Between any two nodes: exact sets by BOA* with the CHs' one-to-all bounds, or by the Pareto CH
   // (upward + core searches), as node_pair_search() says; epsilon > 0 always takes the Pareto CH.
+  // With `max_time_ms`, at least the set's routes of at most that time (BOA* stops short of the
+  // rest; the Pareto CH gives the whole set): for callers that have no use for slower routes.
   std::vector<ParetoRoute> Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance,
-                                  double epsilon = 0, bool with_paths = false);
+                                  double epsilon = 0, bool with_paths = false, uint64_t max_time_ms = kInfDistance);
 
   // The same set as Routes() (exact, costs only) for many queries out of one source, such as a
   // planner's legs from its origin: BOA* runs backward from the target with bounds from the
   // source, whose two one-to-all sweeps are made once per source and kept.
-  std::vector<ParetoRoute> RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh);
+  std::vector<ParetoRoute> RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
+                                            uint64_t max_time_ms = kInfDistance);
 
   // kAuto: BOA* when a level's Pareto CH kept a core (its searches then spend their time in the
   // core's dense label sets), else the Pareto CH (fully contracted, microseconds).
@@ -86,7 +89,8 @@ class ParetoRouter {
                                       uint64_t energy_budget_mwh);
   std::vector<ParetoRoute> ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, double epsilon,
                                     bool with_paths);
-  std::vector<ParetoRoute> BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, bool with_paths);
+  std::vector<ParetoRoute> BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, bool with_paths,
+                                     uint64_t max_time_ms);
   BoaStarSearch& Boa(uint32_t level);
   std::vector<ParetoRoute> TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
                                       uint64_t energy_budget_mwh);

@@ -91,6 +91,36 @@ TEST_CASE("BOA*: paths longer than 2^32 ms under a budget", "[boa]") {
   CheckAgainstReference(View(n), 30, 51, 5'000'000);
 }
 
+// A time cap keeps exactly the part of the set within it, forward (zero bounds) and backward
+// (exact bounds from the source), at caps on, just below and between the set's own times.
+TEST_CASE("BOA*: a time cap cuts the set at that time exactly", "[boa]") {
+  const RoadNetwork n = testing::RandomNetwork(9, 14);
+  const RoadNetworkView v = View(n);
+  BoaStarSearch search(v);
+  std::mt19937 rng(91);
+  std::uniform_int_distribution<uint32_t> node(0, v.node_count() - 1);
+  const std::vector<uint64_t> zero(v.node_count(), 0);
+  size_t cut = 0;
+  for (int i = 0; i < 40; ++i) {
+    const uint32_t s = node(rng), t = node(rng);
+    const std::vector<Cost> full = testing::PathCosts(search.Run(s, t, 4'000'000));
+    const std::vector<uint64_t> time = FromSource(v, s, false), energy = FromSource(v, s, true);
+    std::vector<uint64_t> caps = {0};
+    for (const Cost& c : full) caps.insert(caps.end(), {c.time_ms - 1, c.time_ms, c.time_ms + 1});
+    for (const uint64_t cap : caps) {
+      INFO("pair " << s << " -> " << t << ", cap " << cap << " ms");
+      std::vector<Cost> want;
+      for (const Cost& c : full) {
+        if (c.time_ms <= cap) want.push_back(c);
+      }
+      cut += full.size() - want.size();
+      CHECK(testing::PathCosts(search.RunWithBounds(s, t, 4'000'000, zero, zero, cap)) == want);
+      CHECK(testing::PathCosts(search.RunBackwardWithBounds(s, t, 4'000'000, time, energy, cap)) == want);
+    }
+  }
+  CHECK(cut > 0);  // some caps did cut
+}
+
 TEST_CASE("BOA*: source = target and unreachable targets", "[boa]") {
   const RoadNetwork n = testing::RandomNetwork(3, 10);
   BoaStarSearch search(View(n));

@@ -64,8 +64,7 @@ std::vector<ParetoPath> BoaStarSearch::Run(uint32_t source, uint32_t target, uin
 
 std::vector<ParetoPath> BoaStarSearch::RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                      std::span<const uint64_t> time_bound,
-                                                     std::span<const uint64_t> energy_bound,
-                                                     uint64_t max_time_ms) {
+                                                     std::span<const uint64_t> energy_bound, uint64_t max_time_ms) {
   return Search<false>(source, target, energy_budget_mwh, time_bound, energy_bound, max_time_ms);
 }
 

@@ -5,8 +5,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 
@@ -34,6 +36,7 @@ constexpr char kUsage[] = R"(usage:
             [--statistics FILE] [--seed S] [--dataset FILE] [--scenario NAME] [--concurrency N]
             [--distance-km KM] [--battery-min KWH] [--battery-max KWH] [--watch-threshold-s S]
             [--window-s S] [--token-file FILE] [--no-progress] [--log-level debug|info|warn|error]
+            [--trip-ends uniform|population --places FILE.csv]
 
 --penetration: share of vehicles using the CSDB, 0..1 or 0..100 (percent; "50%" works too).
 --strategy: adaptive (default), min-charge, charge-80, full-charge, fastest, economic.
@@ -51,6 +54,8 @@ struct Args {
   std::string token;  // resolved from token_flags after parsing
   std::string strategy = "adaptive";
   std::string scenario;
+  std::string trip_ends = "uniform";  // or "population" (needs places)
+  std::string places;                 // towns with populations, for --trip-ends population
   uint32_t vehicles = 5000;
   double penetration = 0;
   uint64_t seed = 1;
@@ -115,6 +120,17 @@ void AddFlags(Flags& flags, Args& a) {
               Within(1, 1024, [&a](double x) { a.concurrency = static_cast<int>(x); }));
   flags.Value("--distance-km", "KM", "trip length (default 500)",
               Within(1, 1e5, [&a](double x) { a.distance_km = x; }));
+  flags.Value("--trip-ends", "uniform|population",
+              "trip ends: uniform over road nodes (default), or by population at the towns of --places",
+              [&a](const std::string& v) {
+                if (v != "uniform" && v != "population") {
+                  return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not uniform or population"));
+                }
+                a.trip_ends = v;
+                return absl::OkStatus();
+              });
+  flags.String("--places", "FILE.csv", &a.places,
+               "towns (lat, lon, population; e.g. GeoNames) for --trip-ends population");
   flags.Value("--battery-min", "KWH", "smallest battery (default 20)",
               Within(1, 1000, [&a](double x) { a.battery_min = x; }));
   flags.Value("--battery-max", "KWH", "largest battery (default 40)",
@@ -132,6 +148,9 @@ absl::Status CheckArgs(Args& a) {
   if (a.battery_min > a.battery_max) return absl::InvalidArgumentError("--battery-min exceeds --battery-max");
   if (spdlog::level::from_str(a.log_level) == spdlog::level::off && a.log_level != "off") {
     return absl::InvalidArgumentError(absl::StrCat("unknown --log-level '", a.log_level, "'"));
+  }
+  if ((a.trip_ends == "population") != !a.places.empty()) {
+    return absl::InvalidArgumentError("--trip-ends population and --places FILE.csv go together");
   }
   if (a.scenario.empty()) a.scenario = absl::StrCat("fleet-", a.seed);
   return absl::OkStatus();
@@ -184,8 +203,27 @@ int Run(const Args& args) {
   draw.battery_max_kwh = args.battery_max;
   draw.seed = args.seed;
   DatasetDistances* dist = distances->get();
+  WeightedNodes towns;
+  if (args.trip_ends == "population") {
+    std::ifstream in(args.places, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) {
+      spdlog::error("cannot read the places file '{}'", args.places);
+      return 1;
+    }
+    absl::StatusOr<WeightedNodes> weighted = TownNodes(text, dist->nodes(), dist->node_coords());
+    if (!weighted.ok()) {
+      spdlog::error("{}: {}", args.places, weighted.status().message());
+      return 1;
+    }
+    towns = *std::move(weighted);
+    spdlog::info("trip ends by population: {} towns on {} nodes, farthest {:.0f} m from its node", towns.towns,
+                 towns.nodes.size(), towns.farthest_snap_m);
+  }
+  const bool weighted = args.trip_ends == "population";
   absl::StatusOr<DrawnTrips> trips = DrawTrips(
-      dist->nodes(), [dist](uint32_t a, uint32_t b) { return dist->RouteKm(a, b); }, draw);
+      weighted ? std::span<const uint32_t>(towns.nodes) : std::span<const uint32_t>(dist->nodes()),
+      [dist](uint32_t a, uint32_t b) { return dist->RouteKm(a, b); }, draw, towns.weights);
   if (!trips.ok()) {
     spdlog::error("drawing trips: {}", trips.status().message());
     return 1;

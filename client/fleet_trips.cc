@@ -2,9 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <numeric>
+#include <optional>
 
+#include "absl/container/flat_hash_map.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "router/base/csv.h"
 #include "router/search/contraction_hierarchy.h"
 #include "router/search/routing_data.h"
 #include "router/storage/dataset.h"
@@ -13,6 +19,11 @@
 namespace evr::fleet {
 
 namespace {
+// Debian's Abseil has its own string_view.
+bool ParseDouble(std::string_view s, double* out) {
+  return absl::SimpleAtod(absl::string_view(s.data(), s.size()), out);
+}
+
 // Purposes of the per-vehicle random streams.
 constexpr uint64_t kStreamTrip = 1, kStreamLevels = 2, kStreamDiameter = 3;
 }  // namespace
@@ -49,7 +60,7 @@ double DepartureSecondOfDay(double u_hour, double u_within) {
 }
 
 absl::StatusOr<DrawnTrips> DrawTrips(std::span<const uint32_t> nodes, const RouteKm& route_km,
-                                     const TripDrawOptions& options) {
+                                     const TripDrawOptions& options, std::span<const double> weights) {
   DrawnTrips out;
   out.requested_km = options.distance_km;
   out.distance_km = options.distance_km;
@@ -62,7 +73,22 @@ absl::StatusOr<DrawnTrips> DrawTrips(std::span<const uint32_t> nodes, const Rout
       !(options.battery_max_kwh >= options.battery_min_kwh)) {
     return absl::InvalidArgumentError("distance and batteries must be positive, battery_min <= battery_max");
   }
-  auto pick = [&](Rng& rng) { return nodes[static_cast<size_t>(rng.Next() % nodes.size())]; };
+  if (!weights.empty() && weights.size() != nodes.size()) {
+    return absl::InvalidArgumentError("one weight per node, or none");
+  }
+  std::vector<double> cumulative;
+  double total = 0;
+  for (double w : weights) {
+    if (!(w >= 0) || !std::isfinite(w)) return absl::InvalidArgumentError("weights must be finite and >= 0");
+    cumulative.push_back(total += w);
+  }
+  if (!weights.empty() && !(total > 0)) return absl::InvalidArgumentError("the weights sum to 0");
+  auto pick = [&](Rng& rng) {
+    if (cumulative.empty()) return nodes[static_cast<size_t>(rng.Next() % nodes.size())];
+    const size_t i = static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), rng.Uniform() * total) -
+                                         cumulative.begin());
+    return nodes[std::min(i, nodes.size() - 1)];
+  };
   // Diameter estimate: random pairs, then a second sweep from the far end of the longest.
   {
     Rng rng(Mix(options.seed, kStreamDiameter));
@@ -130,6 +156,69 @@ absl::StatusOr<DrawnTrips> DrawTrips(std::span<const uint32_t> nodes, const Rout
   return out;
 }
 
+absl::StatusOr<WeightedNodes> TownNodes(const std::string& places_csv_text, std::span<const uint32_t> nodes,
+                                        std::span<const FixedLatLon> coords) {
+  if (nodes.empty()) return absl::FailedPreconditionError("no nodes to put towns on");
+  CsvReader reader(places_csv_text, ',');
+  CsvRecord record;
+  if (!reader.Next(record)) return absl::InvalidArgumentError("places file: no header");
+  const std::vector<std::string> header = TrimCsvFields(record.fields);
+  const std::optional<size_t> lat = FindCsvColumn(header, "lat"), lon = FindCsvColumn(header, "lon"),
+                              population = FindCsvColumn(header, "population"),
+                              code = FindCsvColumn(header, "feature_code");
+  if (!lat || !lon || !population) return absl::InvalidArgumentError("places file: need columns lat, lon, population");
+  // Nearest node through a grid of 0.05 degree cells, searched ring by ring.
+  constexpr double kCell = 0.05;
+  auto key = [](LatLon p) {
+    return std::pair<int64_t, int64_t>{static_cast<int64_t>(std::floor(p.lat / kCell)),
+                                       static_cast<int64_t>(std::floor(p.lon / kCell))};
+  };
+  absl::flat_hash_map<std::pair<int64_t, int64_t>, std::vector<uint32_t>> grid;
+  for (uint32_t n : nodes) grid[key(FromFixed(coords[n]))].push_back(n);
+  absl::flat_hash_map<uint32_t, double> weight_of;
+  WeightedNodes out;
+  while (reader.Next(record)) {
+    const std::vector<std::string>& f = record.fields;
+    if (f.size() != header.size()) {
+      return absl::InvalidArgumentError(absl::StrCat("places file: line ", record.line, ": wrong field count"));
+    }
+    if (code && TrimCsvField(f[*code]) == "PPLX") continue;
+    LatLon p;
+    double people = 0;
+    if (!ParseDouble(TrimCsvField(f[*lat]), &p.lat) || !ParseDouble(TrimCsvField(f[*lon]), &p.lon) ||
+        !ParseDouble(TrimCsvField(f[*population]), &people) || !IsValidLatLon(p) || !(people >= 0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("places file: line ", record.line, ": bad position or population"));
+    }
+    const auto [cy, cx] = key(p);
+    uint32_t best = nodes[0];
+    double best_m = std::numeric_limits<double>::infinity();
+    // Ring by ring; a node in ring r is at least (r - 1) cells away in latitude or longitude,
+    // so the search stops when that bound (in the narrower longitude metres) passes the best.
+    const double cell_m = kCell * 111195.0 * std::cos(std::min(89.0, std::abs(p.lat) + 1.0) * std::numbers::pi / 180);
+    for (int64_t r = 0; r < 8000 && !(static_cast<double>(r - 1) * cell_m > best_m); ++r) {
+      for (int64_t y = cy - r; y <= cy + r; ++y) {
+        for (int64_t x = cx - r; x <= cx + r; x += (y == cy - r || y == cy + r) ? 1 : std::max<int64_t>(1, 2 * r)) {
+          const auto it = grid.find({y, x});
+          if (it == grid.end()) continue;
+          for (uint32_t n : it->second) {
+            const double m = HaversineM(p, FromFixed(coords[n]));
+            if (m < best_m || (m == best_m && n < best)) best_m = m, best = n;
+          }
+        }
+      }
+    }
+    weight_of[best] += people;
+    out.farthest_snap_m = std::max(out.farthest_snap_m, best_m);
+    ++out.towns;
+  }
+  if (!reader.status().ok()) return reader.status();
+  for (const auto& [n, w] : weight_of) out.nodes.push_back(n);
+  std::sort(out.nodes.begin(), out.nodes.end());
+  for (uint32_t n : out.nodes) out.weights.push_back(weight_of[n]);
+  return out;
+}
+
 struct DatasetDistances::Impl {
   DataSet dataset;
   RoutingData data;
@@ -158,6 +247,8 @@ absl::StatusOr<std::unique_ptr<DatasetDistances>> DatasetDistances::Open(const s
 }
 
 const std::vector<uint32_t>& DatasetDistances::nodes() const { return impl_->nodes; }
+
+std::span<const FixedLatLon> DatasetDistances::node_coords() const { return impl_->data.network.node_coord; }
 
 double DatasetDistances::RouteKm(uint32_t from, uint32_t to) {
   if (impl_->query->Distance(from, to) == kInfDistance) return -1;

@@ -14,6 +14,7 @@
 
 #include "absl/status/statusor.h"
 #include "client/fleet_sim.h"
+#include "router/base/geo.h"
 
 namespace evr::fleet {
 
@@ -40,10 +41,25 @@ struct DrawnTrips {
 // Fastest route's length in km from a to b; negative or infinite when b cannot be reached.
 using RouteKm = std::function<double(uint32_t, uint32_t)>;
 
-// Origins are drawn uniformly from `nodes`, then destinations from `nodes` until the route length
-// fits. A map whose estimated diameter is below the distance gets 60 % of its diameter instead.
+// Origins are drawn from `nodes`, then destinations from `nodes` until the route length fits.
+// Uniformly when `weights` is empty (the same draws as before weights existed); otherwise node i
+// with probability weights[i] / sum (e.g. a town's population at its nearest node). A map whose
+// estimated diameter is below the distance gets 60 % of its diameter instead.
 absl::StatusOr<DrawnTrips> DrawTrips(std::span<const uint32_t> nodes, const RouteKm& route_km,
-                                     const TripDrawOptions& options);
+                                     const TripDrawOptions& options, std::span<const double> weights = {});
+
+// Trip ends where people live: each town of a places file ("lat", "lon", "population" columns,
+// e.g. GeoNames; PPLX rows in a "feature_code" column are city districts that overlap their city
+// and are left out) at the nearest of `nodes` (positions in `coords`, by node id), weighted by
+// its population; towns at the same node add up. Nodes in ascending order.
+struct WeightedNodes {
+  std::vector<uint32_t> nodes;
+  std::vector<double> weights;
+  int64_t towns = 0;           // towns used
+  double farthest_snap_m = 0;  // the largest town-to-node distance
+};
+absl::StatusOr<WeightedNodes> TownNodes(const std::string& places_csv_text, std::span<const uint32_t> nodes,
+                                        std::span<const FixedLatLon> coords);
 
 // The paper's departure-time distribution (0-9 h 2.67 %/h, 9-12 h 5 %/h, 12-17 h 7.8 %/h,
 // 17-19 h 7 %/h, 19-24 h 1.6 %/h), uniform within the hour: seconds after midnight for a
@@ -71,6 +87,7 @@ class DatasetDistances {
   const std::vector<uint32_t>& nodes() const;
   double RouteKm(uint32_t from, uint32_t to);
   std::vector<StationSpec> Stations() const;
+  std::span<const FixedLatLon> node_coords() const;
 
  private:
   struct Impl;

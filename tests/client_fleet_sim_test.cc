@@ -4,6 +4,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <tuple>
 
 #include <catch2/catch.hpp>
 
@@ -483,6 +484,85 @@ TEST_CASE("fleet: trips follow the drawing rules") {
   CHECK(s->diameter_km > 250);
   CHECK(DepartureSecondOfDay(0, 0) == 0);
   CHECK(DepartureSecondOfDay(0.9999999, 0.5) == Approx(23.5 * 3600));
+}
+
+TEST_CASE("fleet: population-weighted trip ends are drawn in proportion to the weights") {
+  std::vector<uint32_t> nodes;
+  std::vector<double> weights;
+  // Towns at 0, 500, 1000 and 1500 km on a line, weights 1 : 3 : 6 : 2, and a weightless node.
+  for (uint32_t n : {0u, 500u, 1000u, 1500u, 1999u}) nodes.push_back(n);
+  weights = {1, 3, 6, 2, 0};
+  auto km = [](uint32_t a, uint32_t b) { return std::abs(static_cast<double>(a) - static_cast<double>(b)); };
+  TripDrawOptions o;
+  o.vehicles = 4000;
+  o.distance_km = 500;
+  absl::StatusOr<DrawnTrips> d = DrawTrips(nodes, km, o, weights);
+  REQUIRE(d.ok());
+  CHECK(!d->scaled);
+  std::map<uint32_t, int> origins;
+  std::map<std::pair<uint32_t, uint32_t>, int> pairs;
+  for (const TripSpec& t : d->trips) {
+    CHECK(t.distance_km == 500);  // only neighbouring towns are 450-550 km apart
+    CHECK(t.origin != 1999u);
+    CHECK(t.destination != 1999u);
+    ++origins[t.origin];
+    ++pairs[{t.origin, t.destination}];
+  }
+  // Every origin has a town 500 km away, so origins follow the weights: 1/12, 3/12, 6/12, 2/12 of
+  // 4000 (333, 1000, 2000, 667). Binomial sd at most 32: 5 sd apart.
+  CHECK(std::abs(origins[0] - 333) < 100);
+  CHECK(std::abs(origins[500] - 1000) < 160);
+  CHECK(std::abs(origins[1000] - 2000) < 160);
+  CHECK(std::abs(origins[1500] - 667) < 150);
+  // From 500 the destination is 0 or 1000, in proportion 1 : 6; from 1000, 500 or 1500 as 3 : 2.
+  const double to_1000 = pairs[{500, 1000}] / static_cast<double>(origins[500]);
+  CHECK(to_1000 == Approx(6.0 / 7).margin(0.06));
+  const double to_500 = pairs[{1000, 500}] / static_cast<double>(origins[1000]);
+  CHECK(to_500 == Approx(3.0 / 5).margin(0.06));
+  // Bad weights are refused.
+  CHECK_FALSE(DrawTrips(nodes, km, o, std::vector<double>{1, 2}).ok());
+  CHECK_FALSE(DrawTrips(nodes, km, o, std::vector<double>{0, 0, 0, 0, 0}).ok());
+  CHECK_FALSE(DrawTrips(nodes, km, o, std::vector<double>{1, -1, 1, 1, 1}).ok());
+}
+
+TEST_CASE("fleet: towns go to their nearest node, their populations add up there") {
+  // Nodes on a 0.1 degree lattice; only even ids are usable.
+  std::vector<FixedLatLon> coords;
+  std::vector<uint32_t> usable;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) {
+      if ((coords.size() % 2) == 0) usable.push_back(static_cast<uint32_t>(coords.size()));
+      coords.push_back(ToFixed({48.0 + 0.1 * i, 9.0 + 0.1 * j}));
+    }
+  }
+  const std::string csv =
+      "geonames_id,name,lat,lon,population,feature_code\n"
+      "1,\"A\",48.51,9.52,1000,PPL\n"
+      "2,\"B, Stadt\",48.52,9.49,500,PPL\n"
+      "3,\"A-Mitte\",48.5,9.5,9999,PPLX\n"  // a district: left out
+      "4,\"C\",49.93,10.93,2000,PPLA\n"
+      "5,\"D\",47.0,8.0,300,PPL\n";  // outside the lattice: its nearest corner
+  absl::StatusOr<WeightedNodes> w = TownNodes(csv, usable, coords);
+  REQUIRE(w.ok());
+  CHECK(w->towns == 4);
+  // Brute force over the usable nodes.
+  std::map<uint32_t, double> expected;
+  for (const auto& [lat, lon, people] : std::vector<std::tuple<double, double, double>>{
+           {48.51, 9.52, 1000}, {48.52, 9.49, 500}, {49.93, 10.93, 2000}, {47.0, 8.0, 300}}) {
+    uint32_t best = usable[0];
+    for (uint32_t n : usable) {
+      if (HaversineM({lat, lon}, FromFixed(coords[n])) < HaversineM({lat, lon}, FromFixed(coords[best]))) best = n;
+    }
+    expected[best] += people;
+  }
+  REQUIRE(w->nodes.size() == expected.size());
+  size_t k = 0;
+  for (const auto& [node, people] : expected) {
+    CHECK(w->nodes[k] == node);
+    CHECK(w->weights[k] == people);
+    ++k;
+  }
+  CHECK_FALSE(TownNodes("name,lat\nA,48\n", usable, coords).ok());
 }
 
 }  // namespace

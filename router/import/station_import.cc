@@ -15,6 +15,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "router/base/csv.h"
 #include "router/network/road_network.h"
@@ -95,6 +96,7 @@ struct BnetzaColumns {
   std::vector<size_t> point_kw;         // P1..P4 [kW], those present
   std::optional<size_t> connection_kw;  // "Anschlussleistung": the fallback power
   std::optional<size_t> place;          // "Ort" (2022) or "Postleitzahl Ort" (2019)
+  std::optional<size_t> commissioned;   // "Inbetriebnahmedatum"
 };
 
 absl::StatusOr<BnetzaColumns> FindBnetzaColumns(const std::vector<std::string>& header) {
@@ -118,6 +120,7 @@ absl::StatusOr<BnetzaColumns> FindBnetzaColumns(const std::vector<std::string>& 
     }
   }
   c.connection_kw = FindCsvColumnByPrefix(header, "Anschlussleistung");
+  c.commissioned = FindCsvColumnByPrefix(header, "Inbetriebnahmedatum");
   if (c.point_kw.empty() && !c.connection_kw) {
     missing.push_back("\"P1 [kW]\"..\"P4 [kW]\" or \"Anschlussleistung\"");
   }
@@ -231,6 +234,10 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text, const S
   absl::StatusOr<BnetzaColumns> columns = FindBnetzaColumns(header);
   if (!columns.ok()) return columns.status();
   const BnetzaColumns& c = *columns;
+  if (!filter.commissioned_before.empty() && !c.commissioned) {
+    return absl::InvalidArgumentError(
+        "BNetzA CSV: a commissioning-date filter needs the column \"Inbetriebnahmedatum\"");
+  }
 
   CsvRecord record;
   StationImport out;
@@ -263,6 +270,17 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text, const S
     if (!TypeWanted(filter.type, type)) {
       ++out.rows_filtered;
       continue;
+    }
+    if (!filter.commissioned_before.empty()) {
+      const std::optional<std::string> date = ParseCommissioningDate(f[*c.commissioned]);
+      if (!date) {
+        reject(Describe("\"Inbetriebnahmedatum\"", f[*c.commissioned], "is not a date"));
+        continue;
+      }
+      if (*date >= filter.commissioned_before) {
+        ++out.rows_filtered;
+        continue;
+      }
     }
     LatLon position;
     if (std::optional<std::string> why = ReadPosition(f[c.lat], f[c.lon], position)) {
@@ -303,7 +321,34 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text, const S
   return out;
 }
 
+std::optional<std::string> ParseCommissioningDate(std::string_view cell) {
+  const std::string_view t = TrimCsvField(cell);
+  auto digits = [&](size_t from, size_t n) {
+    for (size_t i = from; i < from + n; ++i) {
+      if (i >= t.size() || t[i] < '0' || t[i] > '9') return -1;
+    }
+    int v = 0;
+    for (size_t i = from; i < from + n; ++i) v = v * 10 + (t[i] - '0');
+    return v;
+  };
+  int y = -1, m = -1, d = -1;
+  if (t.size() == 10 && t[4] == '-' && t[7] == '-') {
+    y = digits(0, 4), m = digits(5, 2), d = digits(8, 2);
+  } else if (t.size() == 10 && t[2] == '.' && t[5] == '.') {
+    d = digits(0, 2), m = digits(3, 2), y = digits(6, 4);
+  }
+  if (y < 0 || m < 1 || m > 12 || d < 1) return std::nullopt;
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (d > kDays[m - 1] + (m == 2 && leap ? 1 : 0)) return std::nullopt;
+  return absl::StrFormat("%04d-%02d-%02d", y, m, d);
+}
+
 absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text, const StationFilter& filter) {
+  if (!filter.commissioned_before.empty()) {
+    return absl::InvalidArgumentError(
+        "our station CSV has no commissioning dates: --commissioned-before needs a BNetzA register");
+  }
   CsvReader reader(csv_text, ',');
   absl::StatusOr<std::vector<std::string>> header_or =
       ReadHeader(reader, Cat("station CSV (header \"", kOurHeader, "\")"));

@@ -1,6 +1,7 @@
 #ifndef EVROUTE_ROUTER_IMPORT_STATION_IMPORT_H_
 #define EVROUTE_ROUTER_IMPORT_STATION_IMPORT_H_
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,7 +16,15 @@ struct StationFilter {
   enum class Type { kFast, kNormal, kAll };
   Type type = Type::kFast;  // BNetzA "Art der Ladeeinrichtung"; other sources have no type
   double min_kw = 0;        // drop stations whose max power is below this
+  // "YYYY-MM-DD": BNetzA rows commissioned on this day or later ("Inbetriebnahmedatum") are
+  // filtered out, so that a later register gives the stations of an earlier day. Empty: all.
+  // Only the BNetzA register has dates; other sources with it set are an error.
+  std::string commissioned_before{};
 };
+
+// A commissioning date as ISO "YYYY-MM-DD", from that form or the German "DD.MM.YYYY";
+// nullopt when the cell is neither (or not a calendar date).
+std::optional<std::string> ParseCommissioningDate(std::string_view cell);
 
 struct StationImport {
   std::vector<StationInput> stations;

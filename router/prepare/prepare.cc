@@ -99,6 +99,10 @@ absl::Status Pipeline::ImportStations() {
     if (absl::Status s = Fingerprint("stations", path); !s.ok()) return s;
     absl::StatusOr<StationImport> imported;
     if (IsOsmFile(path)) {
+      if (!o_.filter.commissioned_before.empty()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            path, ": OSM stations have no commissioning dates: --commissioned-before needs a BNetzA register"));
+      }
       StationImport from_osm;
       OsmImporter osm_stations(profile_, nullptr, &from_osm, o_.filter);
       if (absl::Status s = osm_stations.ImportFile(path, progress_); !s.ok()) return s;
@@ -180,6 +184,10 @@ absl::Status Pipeline::Run() {
   fingerprint_text_ =
       absl::StrCat("format ", kDataSetFormatVersion, "\n", profile_.ToText(), "max_snap_km ", o_.max_snap_km,
                    "\nstation_type ", static_cast<int>(o_.filter.type), "\nmin_kw ", o_.filter.min_kw, "\n");
+  // Only when set, so that the data sets made before the filter existed keep their fingerprint.
+  if (!o_.filter.commissioned_before.empty()) {
+    absl::StrAppend(&fingerprint_text_, "commissioned_before ", o_.filter.commissioned_before, "\n");
+  }
   if (absl::Status s = ImportRoads(); !s.ok()) return s;
   if (absl::Status s = ImportStations(); !s.ok()) return s;
 

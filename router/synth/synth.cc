@@ -18,6 +18,7 @@
 #include "osmium/io/writer.hpp"
 #include "osmium/memory/buffer.hpp"
 #include "osmium/osm/box.hpp"
+#include "router/synth/synth_generator.h"
 
 namespace evr {
 namespace internal {
@@ -118,47 +119,7 @@ std::vector<std::pair<uint32_t, uint32_t>> RelativeNeighbourhoodGraph(std::span<
 
 }  // namespace internal
 
-namespace {
-
-using internal::PlanePoint;
-
-constexpr double kKmPerDegree = std::numbers::pi * kEarthRadiusM / 180.0 / 1000.0;
-constexpr double kPaperNodes = 4318497;
-constexpr double kPaperAreaKm2 = 800.0 * 600.0;
-
-// Deterministic on every platform (the standard distributions are not): xoshiro256**, seeded
-// by splitmix64.
-class Rng {
- public:
-  explicit Rng(uint64_t seed) {
-    for (uint64_t& s : s_) {
-      seed += 0x9e3779b97f4a7c15ULL;
-      uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-      s = z ^ (z >> 31);
-    }
-  }
-  uint64_t Next() {
-    const uint64_t result = Rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0], s_[3] ^= s_[1], s_[1] ^= s_[2], s_[0] ^= s_[3], s_[2] ^= t;
-    s_[3] = Rotl(s_[3], 45);
-    return result;
-  }
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  size_t Index(size_t n) { return static_cast<size_t>(Uniform() * static_cast<double>(n)) % n; }
-  bool Chance(double p) { return Uniform() < p; }
-  double Normal() {
-    const double u = 1.0 - Uniform(), v = Uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
-  }
-
- private:
-  static uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  uint64_t s_[4];
-};
+namespace synth_detail {
 
 // Fast-charging sites of the BNetzA register of 2022-01-01 (3,225 sites, grouped as our importer
 // does), counted by highest power (kW) and charge points: the joint distribution stations are
@@ -168,95 +129,6 @@ constexpr std::array<uint32_t, 7> kPoints = {1, 2, 3, 4, 6, 8, 12};
 constexpr int kSiteCounts[7][7] = {
     {65, 1464, 197, 62, 11, 4, 0}, {30, 77, 101, 8, 6, 5, 1},   {10, 11, 36, 10, 0, 0, 0}, {25, 323, 127, 68, 15, 5, 3},
     {7, 32, 5, 18, 5, 0, 0},       {0, 171, 11, 130, 12, 8, 8}, {0, 19, 0, 99, 34, 0, 2},
-};
-
-// maxspeed tag values a segment can carry (index 0: no tag, the profile's class default).
-constexpr const char* kMaxspeedTags[] = {"", "50", "60", "70", "80", "100", "120", "DE:rural", "none", "130"};
-enum Speed : uint8_t { kNoTag, k50, k60, k70, k80, k100, k120, kRural, kNone, k130 };
-
-struct Place {
-  PlanePoint pos;
-  double population = 0;
-  double radius_km = 0;  // built-up area: 50 km/h inside
-  uint32_t vertex = 0;
-};
-
-struct Road {
-  RoadClass road_class = RoadClass::kSecondary;
-  bool oneway = false;
-  bool at_grade = true;  // crossings with other at-grade roads become junctions
-  std::string ref;
-  std::vector<uint32_t> vertices;
-  std::vector<uint8_t> speed;  // per segment, an index into kMaxspeedTags
-};
-
-struct Station {
-  PlanePoint pos;
-  double kw = 0;
-  uint32_t points = 0;
-  std::string name;
-};
-
-// Motorway end at a city: arriving carriageway's last vertex, departing one's first.
-struct MotorwayEnd {
-  uint32_t arrive = 0;
-  uint32_t depart = 0;
-  PlanePoint toward;  // unit direction from the city centre
-  double radius = 0;
-};
-
-class Generator {
- public:
-  Generator(const SynthOptions& o, const ProgressCallback& progress) : o_(o), rng_(o.seed), progress_(progress) {}
-
-  absl::StatusOr<SynthSummary> Run(const std::string& path);
-
- private:
-  uint32_t AddVertex(PlanePoint p) {
-    vertices_.push_back(p);
-    return static_cast<uint32_t>(vertices_.size() - 1);
-  }
-  // A curved line a -> b: meanders of a few wavelengths, smaller for higher classes.
-  std::vector<PlanePoint> Meander(PlanePoint a, PlanePoint b, double amplitude, double step_km, double t0 = 0,
-                                  double t1 = 1);
-  void AddRoad(Road road) { roads_.push_back(std::move(road)); }
-  // A two-way (or one-way pair) road between two vertices along `line` (vertices included).
-  void AddLine(const std::vector<PlanePoint>& line, uint32_t from, uint32_t to, RoadClass c, bool oneway, bool at_grade,
-               const std::string& ref, double urban_from_km, double urban_to_km, Speed rural, Speed urban);
-  Speed RuralSpeed(RoadClass c);
-  void PlacePlaces();
-  void BuildRoads();
-  void AddMotorway(uint32_t a, uint32_t b);
-  void AddPlaceRoad(uint32_t a, uint32_t b, RoadClass c);
-  void AddLink(uint32_t from, uint32_t to, PlanePoint bend, RoadClass c);
-  void BuildInterchanges();
-  void AddStreetGrids();
-  void InsertCrossings();
-  void PlaceStations();
-  Station DrawStation(PlanePoint pos);
-  absl::Status Write(const std::string& path);
-  LatLon ToLatLon(PlanePoint p) const {
-    const double lat = o_.centre.lat + p.y / kKmPerDegree;
-    return {lat, o_.centre.lon + p.x / (kKmPerDegree * std::cos(o_.centre.lat * std::numbers::pi / 180))};
-  }
-
-  const SynthOptions& o_;
-  Rng rng_;
-  const ProgressCallback& progress_;
-  std::vector<Place> places_;
-  size_t motorway_cities_ = 0, trunk_places_ = 0, primary_places_ = 0;
-  std::vector<PlanePoint> vertices_;
-  std::vector<Road> roads_;
-  std::vector<std::vector<MotorwayEnd>> motorway_ends_;  // per place
-  struct MotorwayLine {
-    std::vector<PlanePoint> centre;
-    std::vector<uint32_t> forward, backward;  // vertex per centre point, same index
-    std::string ref;
-  };
-  std::vector<MotorwayLine> motorways_;
-  std::vector<Station> stations_;
-  SynthSummary summary_;
-  int ref_counter_[kRoadClassCount] = {};
 };
 
 std::vector<PlanePoint> Generator::Meander(PlanePoint a, PlanePoint b, double amplitude, double step_km, double t0,
@@ -362,6 +234,7 @@ void Generator::PlacePlaces() {
     }
     place.vertex = AddVertex(place.pos);
     places_.push_back(place);
+    hubs_.push_back({place.pos, place.vertex});
   }
   motorway_ends_.resize(n);
   summary_.places = static_cast<int64_t>(n);
@@ -399,18 +272,29 @@ void Generator::AddPlaceRoad(uint32_t a, uint32_t b, RoadClass c) {
 
 void Generator::AddMotorway(uint32_t a, uint32_t b) {
   const Place &pa = places_[a], &pb = places_[b];
-  const double dx = pb.pos.x - pa.pos.x, dy = pb.pos.y - pa.pos.y, length = std::hypot(dx, dy);
+  const double length = std::sqrt(internal::Dist2(pa.pos, pb.pos));
   // Motorways meet at an interchange in each of their cities, ramps a few hundred metres long.
-  const double ra = 0.8, rb = 0.8;
-  if (length < ra + rb + 2) {
+  const double r = 0.8;
+  if (length < 2 * r + 2) {
     AddPlaceRoad(a, b, RoadClass::kTrunk);
     return;
   }
+  AddMotorwayLine(a, b, Meander(pa.pos, pb.pos, 0.02, 0.5, r / length, 1 - r / length), {});
+}
+
+void Generator::AddMotorwayLine(uint32_t a, uint32_t b, std::vector<PlanePoint> centre,
+                                const std::vector<PlanePoint>& normals) {
+  const PlanePoint pa = hubs_[a].pos, pb = hubs_[b].pos;
+  const double dx = pb.x - pa.x, dy = pb.y - pa.y, length = std::hypot(dx, dy);
+  const double ra = 0.8, rb = 0.8;
   MotorwayLine m;
   m.ref = absl::StrCat("A ", ++ref_counter_[Index(RoadClass::kMotorway)]);
-  m.centre = Meander(pa.pos, pb.pos, 0.02, 0.5, ra / length, 1 - rb / length);
-  const PlanePoint right{dy / length * 0.012, -dx / length * 0.012};  // 12 m to the right of a->b
-  for (const PlanePoint& p : m.centre) {
+  m.centre = std::move(centre);
+  for (size_t i = 0; i < m.centre.size(); ++i) {
+    const PlanePoint p = m.centre[i];
+    // 12 m to the right of a->b (normals point left).
+    const PlanePoint right = normals.empty() ? PlanePoint{dy / length * 0.012, -dx / length * 0.012}
+                                             : PlanePoint{-normals[i].x * 0.012, -normals[i].y * 0.012};
     m.forward.push_back(AddVertex({p.x + right.x, p.y + right.y}));
     m.backward.push_back(AddVertex({p.x - right.x, p.y - right.y}));
   }
@@ -422,8 +306,8 @@ void Generator::AddMotorway(uint32_t a, uint32_t b) {
   for (size_t i = 1; i < m.centre.size(); ++i) {
     along += std::sqrt(internal::Dist2(m.centre[i - 1], m.centre[i]));
     if (along > section_end) section_end = along + rng_.Uniform(5, 30), section = RuralSpeed(RoadClass::kMotorway);
-    const bool close = std::sqrt(internal::Dist2(m.centre[i], pa.pos)) < ra + 5 ||
-                       std::sqrt(internal::Dist2(m.centre[i], pb.pos)) < rb + 5;
+    const bool close =
+        std::sqrt(internal::Dist2(m.centre[i], pa)) < ra + 5 || std::sqrt(internal::Dist2(m.centre[i], pb)) < rb + 5;
     open[i] = close ? near : section;
   }
   auto carriageway = [&](const std::vector<uint32_t>& ids, bool reverse) {
@@ -439,8 +323,15 @@ void Generator::AddMotorway(uint32_t a, uint32_t b) {
   };
   carriageway(m.forward, false);
   carriageway(m.backward, true);
-  motorway_ends_[a].push_back({m.backward.front(), m.forward.front(), {dx / length, dy / length}, ra});
-  motorway_ends_[b].push_back({m.forward.back(), m.backward.back(), {-dx / length, -dy / length}, rb});
+  // The ramps leave towards the line's own ends (bent lines do not leave along a->b).
+  auto unit = [](PlanePoint from, PlanePoint to) {
+    const double l = std::max(1e-9, std::sqrt(internal::Dist2(from, to)));
+    return PlanePoint{(to.x - from.x) / l, (to.y - from.y) / l};
+  };
+  const PlanePoint toward_a = normals.empty() ? PlanePoint{dx / length, dy / length} : unit(pa, m.centre.front());
+  const PlanePoint toward_b = normals.empty() ? PlanePoint{-dx / length, -dy / length} : unit(pb, m.centre.back());
+  motorway_ends_[a].push_back({m.backward.front(), m.forward.front(), toward_a, ra});
+  motorway_ends_[b].push_back({m.forward.back(), m.backward.back(), toward_b, rb});
   motorways_.push_back(std::move(m));
 }
 
@@ -484,9 +375,9 @@ void Generator::BuildRoads() {
 }
 
 void Generator::BuildInterchanges() {
-  for (size_t p = 0; p < places_.size(); ++p) {
+  for (size_t p = 0; p < hubs_.size(); ++p) {
     const std::vector<MotorwayEnd>& ends = motorway_ends_[p];
-    const PlanePoint c = places_[p].pos;
+    const PlanePoint c = hubs_[p].pos;
     for (size_t i = 0; i < ends.size(); ++i) {
       // Exit to the city: off-ramp to a junction just inside the motorway, feeder road in.
       const double r = ends[i].radius / 2;
@@ -495,7 +386,7 @@ void Generator::BuildInterchanges() {
       const PlanePoint side{-ends[i].toward.y * 0.1, ends[i].toward.x * 0.1};
       AddLink(ends[i].arrive, junction, {jp.x + side.x, jp.y + side.y}, RoadClass::kMotorwayLink);
       AddLink(junction, ends[i].depart, {jp.x - side.x, jp.y - side.y}, RoadClass::kMotorwayLink);
-      AddLine(Meander(c, jp, 0.02, 0.5), places_[p].vertex, junction, RoadClass::kPrimary, false, true, "", 50, 0, k50,
+      AddLine(Meander(c, jp, 0.02, 0.5), hubs_[p].vertex, junction, RoadClass::kPrimary, false, true, "", 50, 0, k50,
               k50);
       // Motorway to motorway.
       for (size_t j = 0; j < ends.size(); ++j) {
@@ -857,7 +748,11 @@ absl::Status Generator::Write(const std::string& path) {
 
 absl::StatusOr<SynthSummary> Generator::Run(const std::string& path) {
   Report(progress_, "places", 0);
-  PlacePlaces();
+  if (real()) {
+    if (absl::Status s = BuildFromRealData(); !s.ok()) return s;
+  } else {
+    PlacePlaces();
+  }
   Report(progress_, "places", 1);
   Report(progress_, "roads", 0);
   BuildRoads();
@@ -865,15 +760,18 @@ absl::StatusOr<SynthSummary> Generator::Run(const std::string& path) {
   AddStreetGrids();
   InsertCrossings();
   Report(progress_, "roads", 1);
-  Report(progress_, "stations", 0);
-  PlaceStations();
-  Report(progress_, "stations", 1);
+  // Real mode: the stations are a real register's, snapped by evr-prepare as to any map.
+  if (!real()) {
+    Report(progress_, "stations", 0);
+    PlaceStations();
+    Report(progress_, "stations", 1);
+  }
   Report(progress_, "write", 0);
   if (absl::Status s = Write(path); !s.ok()) return s;
   return summary_;
 }
 
-}  // namespace
+}  // namespace synth_detail
 
 absl::StatusOr<SynthSummary> GenerateSyntheticNetwork(const SynthOptions& options, const std::string& path,
                                                       const ProgressCallback& progress) {
@@ -883,7 +781,7 @@ absl::StatusOr<SynthSummary> GenerateSyntheticNetwork(const SynthOptions& option
                                                    " km: each side must be at least 20 km"));
   }
   if (options.width_km > 3000 || options.height_km > 3000 || !IsValidLatLon(options.centre) ||
-      std::abs(options.centre.lat) + options.height_km / 2 / kKmPerDegree > 80) {
+      std::abs(options.centre.lat) + options.height_km / 2 / synth_detail::kKmPerDegree > 80) {
     return absl::InvalidArgumentError(absl::StrCat(
         "country of ", options.width_km, " x ", options.height_km, " km around ", options.centre.lat, ",",
         options.centre.lon, " does not fit the local projection (at most 3000 km, within 80 degrees of latitude)"));
@@ -900,7 +798,7 @@ absl::StatusOr<SynthSummary> GenerateSyntheticNetwork(const SynthOptions& option
   if (!(options.dual_trunk_share >= 0 && options.dual_trunk_share <= 1)) {
     return absl::InvalidArgumentError("dual trunk share must be in [0, 1]");
   }
-  Generator generator(options, progress);
+  synth_detail::Generator generator(options, progress);
   return generator.Run(path);
 }
 
@@ -925,6 +823,15 @@ std::string FormatSynthSummary(const SynthSummary& s) {
   const char* labels[] = {"<50", "50-99", "100-149", "150-299", ">=300"};
   for (size_t i = 0; i < s.stations_by_power.size(); ++i) {
     absl::StrAppendFormat(&out, "stations %s kW: %d\n", labels[i], s.stations_by_power[i]);
+  }
+  if (s.skeleton_junctions > 0) {
+    absl::StrAppendFormat(&out,
+                          "skeleton junctions: %d\nskeleton links: %d\ninterchange hubs: %d\nmotorway lines: %d\n",
+                          s.skeleton_junctions, s.skeleton_links, s.interchange_hubs, s.motorway_lines);
+    absl::StrAppendFormat(&out, "real motorway nodes: %d\nmotorway points: %d\nmotorway points bent: %d\n",
+                          s.real_motorway_nodes, s.motorway_points, s.motorway_points_bent);
+    absl::StrAppendFormat(&out, "places read: %d\nplaces left out: %d\npopulation: %.0f\n", s.places_read,
+                          s.places_left_out, s.population);
   }
   absl::StrAppendFormat(&out, "bbox: %.5f,%.5f,%.5f,%.5f\nfile bytes: %d\n", s.min_corner.lat, s.min_corner.lon,
                         s.max_corner.lat, s.max_corner.lon, s.file_bytes);

@@ -48,6 +48,18 @@ struct SynthOptions {
   double service_area_max_km = 60;
   double exit_min_km = 4;  // motorway exits to a place nearby, every min..max km
   double exit_max_km = 10;
+
+  // Real-data mode (synth_real.cc), on when skeleton_path is set; places_path is then required.
+  // Motorways follow the skeleton's links (ETISplus GraphML) between its junctions, bent to the
+  // OSM motorway node positions (CSV files "lat,lon" in motorway_nodes_dir, optional) where those
+  // lie near; the places are real towns ("geonames_id,name,lat,lon,population,feature_code",
+  // PPLX rows left out) with their populations; the centre and size come from the data, the node
+  // target defaults to the paper's 4,318,497, and no stations are generated (snap a register).
+  std::string skeleton_path;
+  std::string places_path;
+  std::string motorway_nodes_dir;
+  double junction_merge_km = 3;  // skeleton junctions closer than this form one interchange
+  double bend_snap_km = 2;       // a motorway point moves to a real node at most this far
 };
 
 struct SynthSummary {
@@ -66,6 +78,17 @@ struct SynthSummary {
   int64_t place_stations = 0;
   int64_t charge_points = 0;
   std::array<int64_t, 5> stations_by_power{};  // <50, 50-99, 100-149, 150-299, >=300 kW
+  // Real-data mode only.
+  int64_t skeleton_junctions = 0;    // GraphML nodes
+  int64_t skeleton_links = 0;        // undirected links
+  int64_t interchange_hubs = 0;      // junctions after merging close ones
+  int64_t motorway_lines = 0;        // links built (between distinct hubs)
+  int64_t motorway_points = 0;       // centre-line points of those
+  int64_t motorway_points_bent = 0;  // of them, moved onto a real motorway node
+  int64_t real_motorway_nodes = 0;   // OSM positions read
+  int64_t places_read = 0;           // rows of the places file
+  int64_t places_left_out = 0;       // PPLX rows, and towns inside a larger one's built-up area
+  double population = 0;             // of the places kept
   LatLon min_corner;
   LatLon max_corner;
   uint64_t file_bytes = 0;

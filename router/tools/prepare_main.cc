@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
 #include "router/export/network_export.h"
+#include "router/import/station_import.h"
 #include "router/network/network_summary.h"
 #include "router/prepare/prepare.h"
 #include "router/storage/dataset.h"
@@ -29,6 +30,7 @@ namespace {
 constexpr char kUsage[] = R"(usage:
   evr-prepare --roads FILE [--roads FILE ...] [--stations FILE ...] [--profile NAME|FILE]
               [--max-snap-km KM] [--station-type fast|normal|all] [--min-kw KW]
+              [--commissioned-before YYYY-MM-DD]
               [--tree-budget-kwh KWH] [--pair-budget-kwh KWH] [--threads N] [--no-trees] [--no-table] [--pareto-core-degree D]
               [--log-level LEVEL] [--no-progress] --out FILE
   evr-prepare --verify FILE
@@ -95,6 +97,13 @@ void AddFlags(Flags& flags, Options& o) {
   flags.Value("--max-snap-km", "KM", "farthest a station may be from a road",
               NonNegative([&p](double x) { p.max_snap_km = x; }));
   flags.Value("--min-kw", "KW", "drop stations below this power", NonNegative([&p](double x) { p.filter.min_kw = x; }));
+  flags.Value("--commissioned-before", "DATE", "BNetzA: only chargers commissioned before this day (YYYY-MM-DD)",
+              [&p](const std::string& v) {
+                std::optional<std::string> date = ParseCommissioningDate(v);
+                if (!date) return absl::InvalidArgumentError(absl::StrCat("'", v, "' is not a date YYYY-MM-DD"));
+                p.filter.commissioned_before = *date;
+                return absl::OkStatus();
+              });
   flags.Value("--tree-budget-kwh", "KWH",
               "energy budget of the station trees (default 100, or 20 where a Pareto CH keeps a core)",
               NonNegative([&p](double x) { p.routing.tree_budget_mwh = static_cast<uint64_t>(x * 1e6); }));

@@ -416,6 +416,76 @@ TEST_CASE("Stations: real BNetzA register 2022-01-01") {
   CHECK(r.issues.count() == 0);
 }
 
+// A row with its commissioning date replaced.
+std::string Dated(std::string row, absl::string_view date) {
+  const size_t at = row.find("2021-05-25");
+  REQUIRE(at != std::string::npos);
+  return row.replace(at, 10, std::string(date));
+}
+
+TEST_CASE("Stations: the commissioning-date filter keeps the rows commissioned before the day") {
+  const std::string csv = absl::StrCat(
+      kHeader2022, Dated(Row2022("A", "Ort", "48.1", "12.1", kFast, "2", "50"), "2019-12-31"),
+      Dated(Row2022("A", "Ort", "48.1", "12.1", kFast, "4", "150"), "2020-01-01"),  // the day itself: out
+      Dated(Row2022("B", "Ort", "48.2", "12.2", kFast, "1", "75"), "15.06.2018"),   // German form
+      Dated(Row2022("C", "Ort", "48.3", "12.3", kFast, "1", "75"), "2021-03-01"),
+      Dated(Row2022("D", "Ort", "48.4", "12.4", kFast, "1", "75"), ""),  // no date: invalid with the filter
+      Dated(Row2022("E", "Ort", "48.5", "12.5", kNormal, "1", "22"), "2010-01-01"));
+  StationFilter filter = Filter(StationFilter::Type::kFast);
+  filter.commissioned_before = "2020-01-01";
+  const StationImport r = ImportOk(ImportBnetzaCsv(csv, filter));
+  CHECK(r.rows_read == 6);
+  CHECK(r.rows_filtered == 3);  // 2020-01-01, 2021-03-01 and the normal charger
+  CHECK(r.rows_invalid == 1);
+  CHECK_THAT(r.issues.first_messages()[0], Contains("line 6:") && Contains("Inbetriebnahmedatum"));
+  REQUIRE(r.stations.size() == 2);
+  CHECK(r.stations[0].operator_name == "A");
+  CHECK(r.stations[0].points == 2);  // the 150 kW row came later
+  CHECK(r.stations[0].max_kw == 50);
+  CHECK(r.stations[1].operator_name == "B");
+  // Without the filter every fast row counts, the undated one too.
+  CHECK(ImportOk(ImportBnetzaCsv(csv, Filter(StationFilter::Type::kFast))).stations.size() == 4);
+}
+
+TEST_CASE("Stations: commissioning dates parse in both forms, calendar checked") {
+  CHECK(ParseCommissioningDate("2020-01-01") == "2020-01-01");
+  CHECK(ParseCommissioningDate(" 01.02.2019 ") == "2019-02-01");
+  CHECK(ParseCommissioningDate("2020-02-29") == "2020-02-29");
+  CHECK_FALSE(ParseCommissioningDate("2019-02-29"));
+  CHECK_FALSE(ParseCommissioningDate("2019-13-01"));
+  CHECK_FALSE(ParseCommissioningDate("2019-1-1"));
+  CHECK_FALSE(ParseCommissioningDate(""));
+  CHECK_FALSE(ParseCommissioningDate("44197"));  // a spreadsheet serial number
+}
+
+TEST_CASE("Stations: the date filter on a source without dates is an error") {
+  StationFilter filter;
+  filter.commissioned_before = "2020-01-01";
+  CHECK_FALSE(ImportStationCsv("id,name,lat,lon,points,kw\na,A,48.1,12.1,2,50\n", filter).ok());
+  // A BNetzA file without the date column.
+  CHECK_FALSE(ImportBnetzaCsv("Betreiber;Breitengrad;Längengrad;Art der Ladeeinrichung;Anzahl Ladepunkte;P1 [kW]\n"
+                              "A;48.1;12.1;Schnellladeeinrichtung;1;50\n",
+                              filter)
+                  .ok());
+}
+
+TEST_CASE("Stations: real BNetzA register 2022-01-01 cut at 2020-01-01 (the paper's era)") {
+  EVR_REQUIRE_DATA_FILE(path, "charging/bnetza-ladesaeulenregister-2022-01-01.csv");
+  StationFilter filter = Filter(StationFilter::Type::kFast);
+  filter.commissioned_before = "2020-01-01";
+  const StationImport r = ImportOk(ImportStationsFile(path, filter));
+  CHECK(r.rows_read == 25868);
+  CHECK(r.rows_invalid == 0);
+  CHECK(r.stations.size() == 1694);
+  CHECK(SumPoints(r) == 3983);
+  // The issue's 1,695 sites and 3,986 points include the day itself: one 3-point site of
+  // Stadtwerke Tübingen was commissioned on 2020-01-01.
+  filter.commissioned_before = "2020-01-02";
+  const StationImport with_day = ImportOk(ImportStationsFile(path, filter));
+  CHECK(with_day.stations.size() == 1695);
+  CHECK(SumPoints(with_day) == 3986);
+}
+
 TEST_CASE("Stations: real BNetzA register 2019-07-19") {
   EVR_REQUIRE_DATA_FILE(path, "charging/bnetza-ladesaeulenregister-2019-07-19.csv");
   const StationImport r = ImportOk(ImportStationsFile(path, Filter(StationFilter::Type::kFast)));

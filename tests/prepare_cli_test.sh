@@ -25,6 +25,19 @@ check "station points beyond the limit reported" 0 "line 2: points '2147483647' 
 check "station power beyond the limit reported" 0 "line 3: kw '5000' is not in \(0, 4000\]" -- \
   "$prepare" --roads "$work/triangle.graphml" --stations "$work/huge.csv" --out "$work/huge.evr" --no-progress
 check "only the station within the limits is kept" 0 "stations read: 1$" -- "$prepare" --verify "$work/huge.evr"
+# Issue #16 item 2: the register's chargers of an earlier day.
+{
+  printf 'Betreiber;Breitengrad;Längengrad;Inbetriebnahmedatum;Art der Ladeeinrichung;Anzahl Ladepunkte;P1 [kW]\n'
+  printf 'Old;49.001;8.05;2019-06-01;Schnellladeeinrichtung;2;50\nNew;49.002;8.05;2021-06-01;Schnellladeeinrichtung;4;150\n'
+} >"$work/bnetza.csv"
+check "both register chargers" 0 "stations attached: 2" -- "$prepare" --roads "$work/triangle.graphml" \
+  --stations "$work/bnetza.csv" --out "$work/b.evr" --no-progress
+check "commissioned before 2020" 0 "stations attached: 1" -- "$prepare" --roads "$work/triangle.graphml" \
+  --stations "$work/bnetza.csv" --commissioned-before 2020-01-01 --out "$work/b.evr" --no-progress
+check "bad commissioning date" 2 "not a date" -- "$prepare" --roads "$work/triangle.graphml" \
+  --stations "$work/bnetza.csv" --commissioned-before 2020-02-30 --out "$work/b.evr"
+check "date filter without dates" 1 "needs a BNetzA register" -- "$prepare" --roads "$work/triangle.graphml" \
+  --stations "$work/stations.csv" --commissioned-before 2020-01-01 --out "$work/b.evr"
 check "missing roads file" 1 "nope.osm.pbf" -- "$prepare" --roads "$work/nope.osm.pbf" --out "$work/x.evr"
 check "unknown road format" 1 "unknown road file format" -- "$prepare" --roads "$work/stations.csv" --out "$work/x.evr"
 printf 'class living_street\n' >"$work/only-living.profile"

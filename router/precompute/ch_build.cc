@@ -1,4 +1,5 @@
-// Contraction: node ordering by lazy-updated priority, witness searches, shortcuts.
+// Contraction: node order by priority (level, shortcuts added per arc removed, original arcs
+// added per original arc removed), witness searches with a settle limit, shortcuts.
 #include "router/precompute/ch_build.h"
 
 #include <algorithm>
@@ -16,18 +17,28 @@ struct DynArc {
   uint32_t other;
   uint32_t weight;
   uint32_t ch_arc;
+  uint32_t hops;  // original arcs this arc stands for
 };
 
-// Dijkstra on the remaining graph with version-stamped labels, so that a search costs what it
-// touches rather than the node count.
+// Dijkstra on the remaining graph from one source towards a set of targets, with version-stamped
+// labels so that a search costs what it touches rather than the node count. It stops once every
+// target is settled, past max_dist, or after settle_limit nodes.
 class WitnessSearch {
  public:
-  explicit WitnessSearch(uint32_t n) : dist_(n, 0), version_(n, 0) {}
+  explicit WitnessSearch(uint32_t n) : dist_(n, 0), version_(n, 0), target_(n, 0) {}
 
-  void Run(const std::vector<std::vector<DynArc>>& out, const std::vector<uint8_t>& contracted, uint32_t source,
-           uint32_t excluded, uint64_t max_dist, uint32_t settle_limit) {
+  void Begin() {
     ++current_;
+    targets_ = 0;
     heap_.clear();
+  }
+  void AddTarget(uint32_t v) {
+    if (target_[v] == current_) return;
+    target_[v] = current_;
+    ++targets_;
+  }
+  void Run(const std::vector<std::vector<DynArc>>& out, uint32_t source, uint32_t excluded, uint64_t max_dist,
+           uint32_t settle_limit) {
     Set(source, 0);
     heap_.emplace_back(0, source);
     uint32_t settled = 0;
@@ -37,8 +48,9 @@ class WitnessSearch {
       heap_.pop_back();
       if (d > Get(u)) continue;
       if (d > max_dist || ++settled > settle_limit) break;
+      if (target_[u] == current_ && --targets_ == 0) break;
       for (const DynArc& a : out[u]) {
-        if (a.other == excluded || contracted[a.other]) continue;
+        if (a.other == excluded) continue;
         const uint64_t nd = d + a.weight;
         if (nd < Get(a.other)) {
           Set(a.other, nd);
@@ -56,9 +68,15 @@ class WitnessSearch {
     version_[v] = current_;
   }
   std::vector<uint64_t> dist_;
-  std::vector<uint32_t> version_;
-  uint32_t current_ = 0;
+  std::vector<uint32_t> version_, target_;
+  uint32_t current_ = 0, targets_ = 0;
   std::vector<std::pair<uint64_t, uint32_t>> heap_;
+};
+
+// What contracting a node adds: shortcuts and the original arcs they stand for.
+struct Added {
+  uint64_t shortcuts = 0;
+  uint64_t hops = 0;
 };
 
 class Contractor {
@@ -70,73 +88,88 @@ class Contractor {
         out_(n),
         in_(n),
         contracted_(n, 0),
-        deleted_neighbors_(n, 0),
+        stale_(n, 0),
         level_(n, 0),
+        priority_(n, 0),
         witness_(n) {
     for (uint32_t i = 0; i < tails.size(); ++i) {
       unpack_first_.push_back(i);
       unpack_second_.push_back(kNoArc);
-      if (tails[i] != heads[i]) AddOrImprove(tails[i], heads[i], weights[i], i);
+      if (tails[i] != heads[i]) AddOrImprove(tails[i], heads[i], weights[i], i, 1);
     }
   }
 
   ChData Run(ChBuildStats* stats, const ProgressCallback& progress, absl::string_view phase) {
-    std::vector<int64_t> priority(n_);
-    using Entry = std::pair<int64_t, uint32_t>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     for (uint32_t v = 0; v < n_; ++v) {
-      priority[v] = Priority(v);
-      queue.emplace(priority[v], v);
+      priority_[v] = Priority(v);
+      queue_.emplace(priority_[v], v);
       if (v % 4096 == 0) Report(progress, absl::StrCat(phase, " (ordering)"), static_cast<double>(v) / n_);
     }
     std::vector<uint32_t> rank(n_, 0);
-    std::vector<std::tuple<uint32_t, uint32_t, uint32_t, uint32_t>> up, down;  // (low node, high node, w, arc)
     uint32_t next_rank = 0;
     const uint32_t report_every = std::max<uint32_t>(1, n_ / 100);
-    while (!queue.empty()) {
-      const auto [p, v] = queue.top();
-      queue.pop();
-      if (contracted_[v] || p != priority[v]) continue;
-      const int64_t now = Priority(v);
-      if (now > p && !queue.empty() && now > queue.top().first) {
-        priority[v] = now;
-        queue.emplace(now, v);
-        continue;
+    while (!queue_.empty()) {
+      const auto [p, v] = queue_.top();
+      queue_.pop();
+      if (contracted_[v] || p != priority_[v]) continue;
+      if (stale_[v]) {
+        // Its priority was not refreshed while it had many arcs (see UpdateNeighbours).
+        stale_[v] = 0;
+        priority_[v] = Priority(v);
+        if (!queue_.empty() && priority_[v] > queue_.top().first) {
+          queue_.emplace(priority_[v], v);
+          continue;
+        }
       }
-      Simulate(v, /*apply=*/true);
       rank[v] = next_rank++;
-      for (const DynArc& a : out_[v]) {
-        if (!contracted_[a.other]) up.emplace_back(v, a.other, a.weight, a.ch_arc);
-      }
-      for (const DynArc& a : in_[v]) {
-        if (!contracted_[a.other]) down.emplace_back(v, a.other, a.weight, a.ch_arc);
-      }
-      contracted_[v] = 1;
-      std::vector<uint32_t> neighbours;
-      for (const DynArc& a : out_[v]) neighbours.push_back(a.other);
-      for (const DynArc& a : in_[v]) neighbours.push_back(a.other);
-      std::sort(neighbours.begin(), neighbours.end());
-      neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
-      for (uint32_t u : neighbours) {
-        if (contracted_[u]) continue;
-        std::erase_if(out_[u], [v](const DynArc& a) { return a.other == v; });
-        std::erase_if(in_[u], [v](const DynArc& a) { return a.other == v; });
-        ++deleted_neighbors_[u];
-        level_[u] = std::max(level_[u], level_[v] + 1);
-      }
-      for (uint32_t u : neighbours) {
-        if (contracted_[u]) continue;
-        priority[u] = Priority(u);
-        queue.emplace(priority[u], u);
-      }
-      out_[v].clear();
-      out_[v].shrink_to_fit();
-      in_[v].clear();
-      in_[v].shrink_to_fit();
+      Contract(v);
       if (next_rank % report_every == 0) Report(progress, phase, static_cast<double>(next_rank) / n_);
     }
     Report(progress, phase, 1);
+    return Finish(rank, stats);
+  }
 
+ private:
+  // Inserts v's shortcuts, records its arcs to the (higher) remaining nodes, removes it.
+  void Contract(uint32_t v) {
+    Simulate(v, /*apply=*/true);
+    for (const DynArc& a : out_[v]) up_.emplace_back(v, a.other, a.weight, a.ch_arc);
+    for (const DynArc& a : in_[v]) down_.emplace_back(v, a.other, a.weight, a.ch_arc);
+    contracted_[v] = 1;
+    neighbours_.clear();
+    for (const DynArc& a : out_[v]) neighbours_.push_back(a.other);
+    for (const DynArc& a : in_[v]) neighbours_.push_back(a.other);
+    std::sort(neighbours_.begin(), neighbours_.end());
+    neighbours_.erase(std::unique(neighbours_.begin(), neighbours_.end()), neighbours_.end());
+    for (uint32_t u : neighbours_) {
+      std::erase_if(out_[u], [v](const DynArc& a) { return a.other == v; });
+      std::erase_if(in_[u], [v](const DynArc& a) { return a.other == v; });
+      level_[u] = std::max(level_[u], level_[v] + 1);
+    }
+    UpdateNeighbours();
+    std::vector<DynArc>().swap(out_[v]);
+    std::vector<DynArc>().swap(in_[v]);
+  }
+
+  // Refreshes the neighbours' priorities, except of nodes with more in x out arc pairs than
+  // eager_update_pairs: those are marked stale and refreshed when they reach the queue's top.
+  // Otherwise a node with k neighbours that go first (a star: co-located stations on one road
+  // node) costs k^2 per refresh, k times.
+  void UpdateNeighbours() {
+    for (uint32_t u : neighbours_) {
+      if (uint64_t{in_[u].size()} * out_[u].size() > options_.eager_update_pairs) {
+        stale_[u] = 1;
+        continue;
+      }
+      stale_[u] = 0;
+      const int64_t now = Priority(u);
+      if (now == priority_[u]) continue;  // its queue entry stays valid
+      priority_[u] = now;
+      queue_.emplace(now, u);
+    }
+  }
+
+  ChData Finish(const std::vector<uint32_t>& rank, ChBuildStats* stats) {
     ChData ch;
     ch.rank = rank;
     ch.order.resize(n_);
@@ -157,8 +190,8 @@ class Contractor {
       }
       std::partial_sum(first.begin(), first.end(), first.begin());
     };
-    to_csr(up, ch.first_up, ch.up_head, ch.up_weight, ch.up_arc);
-    to_csr(down, ch.first_down, ch.down_tail, ch.down_weight, ch.down_arc);
+    to_csr(up_, ch.first_up, ch.up_head, ch.up_weight, ch.up_arc);
+    to_csr(down_, ch.first_down, ch.down_tail, ch.down_weight, ch.down_arc);
     if (stats) {
       stats->shortcuts = shortcuts_;
       stats->up_arcs = ch.up_head.size();
@@ -169,70 +202,77 @@ class Contractor {
     return ch;
   }
 
- private:
   // Adds u -> x or lowers its weight; false when an arc at least as short exists.
-  bool AddOrImprove(uint32_t u, uint32_t x, uint32_t w, uint32_t ch_arc) {
+  bool AddOrImprove(uint32_t u, uint32_t x, uint32_t w, uint32_t ch_arc, uint32_t hops) {
     for (DynArc& a : out_[u]) {
       if (a.other != x) continue;
       if (a.weight <= w) return false;
-      a.weight = w;
-      a.ch_arc = ch_arc;
+      a = {x, w, ch_arc, hops};
       for (DynArc& b : in_[x]) {
-        if (b.other == u) {
-          b.weight = w;
-          b.ch_arc = ch_arc;
-        }
+        if (b.other == u) b = {u, w, ch_arc, hops};
       }
       return true;
     }
-    out_[u].push_back({x, w, ch_arc});
-    in_[x].push_back({u, w, ch_arc});
+    out_[u].push_back({x, w, ch_arc, hops});
+    in_[x].push_back({u, w, ch_arc, hops});
     return true;
   }
 
-  // Shortcuts that contracting v needs; with apply, also inserts them.
-  uint32_t Simulate(uint32_t v, bool apply) {
-    uint32_t count = 0;
-    // Copies, because inserting shortcuts may grow the neighbours' lists (not v's, but be safe).
-    const std::vector<DynArc> ins = in_[v], outs = out_[v];
-    for (const DynArc& in : ins) {
-      if (contracted_[in.other]) continue;
+  // Shortcuts that contracting v needs; with apply, also inserts them. Inserting changes only the
+  // neighbours' lists (a shortcut never starts or ends at v), so iterating v's lists is safe.
+  Added Simulate(uint32_t v, bool apply) {
+    Added added;
+    for (const DynArc& in : in_[v]) {
+      witness_.Begin();
       uint64_t max_dist = 0;
-      for (const DynArc& o : outs) {
-        if (o.other != in.other && !contracted_[o.other])
-          max_dist = std::max<uint64_t>(max_dist, uint64_t{in.weight} + o.weight);
+      bool any = false;
+      for (const DynArc& o : out_[v]) {
+        if (o.other == in.other) continue;
+        any = true;
+        max_dist = std::max<uint64_t>(max_dist, uint64_t{in.weight} + o.weight);
+        witness_.AddTarget(o.other);
       }
-      if (max_dist == 0) continue;
-      witness_.Run(out_, contracted_, in.other, v, max_dist, options_.witness_settle_limit);
-      for (const DynArc& o : outs) {
-        if (o.other == in.other || contracted_[o.other]) continue;
+      if (!any) continue;
+      witness_.Run(out_, in.other, v, max_dist, apply ? options_.witness_settle_limit : options_.priority_settle_limit);
+      for (const DynArc& o : out_[v]) {
+        if (o.other == in.other) continue;
         const uint64_t via = uint64_t{in.weight} + o.weight;
         if (witness_.Get(o.other) <= via) continue;
-        ++count;
-        if (apply) {
-          const uint32_t id = static_cast<uint32_t>(unpack_first_.size());
-          if (AddOrImprove(in.other, o.other, static_cast<uint32_t>(via), id)) {
-            unpack_first_.push_back(in.ch_arc);
-            unpack_second_.push_back(o.ch_arc);
-            ++shortcuts_;
-          }
+        ++added.shortcuts;
+        added.hops += in.hops + o.hops;
+        if (!apply) continue;
+        const uint32_t id = static_cast<uint32_t>(unpack_first_.size());
+        if (AddOrImprove(in.other, o.other, static_cast<uint32_t>(via), id, in.hops + o.hops)) {
+          unpack_first_.push_back(in.ch_arc);
+          unpack_second_.push_back(o.ch_arc);
+          ++shortcuts_;
         }
       }
     }
-    return count;
+    return added;
   }
 
+  // Lower goes first. The ratios prefer nodes whose shortcuts replace as many arcs (and original
+  // arcs) as they add, the level spreads contraction evenly over the graph.
   int64_t Priority(uint32_t v) {
-    const int64_t added = Simulate(v, false);
-    const int64_t removed = static_cast<int64_t>(in_[v].size() + out_[v].size());
-    return 2 * added - removed + deleted_neighbors_[v] + level_[v];
+    const Added added = Simulate(v, false);
+    uint64_t removed = 1 + in_[v].size() + out_[v].size(), removed_hops = 1;
+    for (const DynArc& a : in_[v]) removed_hops += a.hops;
+    for (const DynArc& a : out_[v]) removed_hops += a.hops;
+    return static_cast<int64_t>(1000 * uint64_t{level_[v]} + 1000 * added.shortcuts / removed +
+                                1000 * added.hops / removed_hops);
   }
 
+  using Entry = std::pair<int64_t, uint32_t>;
   uint32_t n_;
   ChBuildOptions options_;
   std::vector<std::vector<DynArc>> out_, in_;
-  std::vector<uint8_t> contracted_;
-  std::vector<int64_t> deleted_neighbors_, level_;
+  std::vector<uint8_t> contracted_, stale_;
+  std::vector<uint32_t> level_;
+  std::vector<int64_t> priority_;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue_;
+  std::vector<uint32_t> neighbours_;
+  std::vector<std::tuple<uint32_t, uint32_t, uint32_t, uint32_t>> up_, down_;  // (low node, high node, w, arc)
   WitnessSearch witness_;
   std::vector<uint32_t> unpack_first_, unpack_second_;
   uint64_t shortcuts_ = 0;

@@ -12,6 +12,13 @@ namespace evr {
 
 struct ChBuildOptions {
   uint32_t witness_settle_limit = 500;  // nodes settled per witness search before giving up
+  // The same while only estimating a node's priority: a cheaper search that misses a witness
+  // overestimates the shortcuts, which only changes the order, never a distance.
+  uint32_t priority_settle_limit = 20;
+  // A contracted node's neighbours get their priority refreshed at once when they have at most
+  // this many (in arc, out arc) pairs, else when they reach the top of the queue: keeps a star
+  // (many co-located stations on one road node) near-linear.
+  uint64_t eager_update_pairs = 10'000;
 };
 
 struct ChBuildStats {

@@ -97,13 +97,16 @@ uint64_t ContractionHierarchyQuery::Distance(uint32_t source, uint32_t target) {
   meeting_ = source == target ? source_rank_ : kNoArc;
   bool forward_turn = true;
   while (true) {
-    const uint64_t f_min = forward_.heap.empty() ? kInfDistance : forward_.heap.front().first;
-    const uint64_t b_min = backward_.heap.empty() ? kInfDistance : backward_.heap.front().first;
-    if (std::min(f_min, b_min) >= best_) break;
-    Side& side = (forward_turn && f_min != kInfDistance) || b_min == kInfDistance ? forward_ : backward_;
-    const Side& other = &side == &forward_ ? backward_ : forward_;
-    const uint32_t r = SettleNext(side, &side == &forward_);
+    // A direction whose smallest key reaches the best meeting cannot improve it: it stops, and
+    // the other goes on alone.
+    const bool f_open = !forward_.heap.empty() && forward_.heap.front().first < best_;
+    const bool b_open = !backward_.heap.empty() && backward_.heap.front().first < best_;
+    if (!f_open && !b_open) break;
+    const bool forward = f_open && (forward_turn || !b_open);
     forward_turn = !forward_turn;
+    Side& side = forward ? forward_ : backward_;
+    const Side& other = forward ? backward_ : forward_;
+    const uint32_t r = SettleNext(side, forward);
     if (r == kNoArc) continue;
     if (other.dist[r] != kInfDistance && side.dist[r] + other.dist[r] < best_) {
       best_ = side.dist[r] + other.dist[r];

@@ -2,6 +2,7 @@
 // metric) and queried between random nodes: build time, shortcuts, query median / p99 and
 // settled nodes, checked against Dijkstra on some pairs. For side-by-side runs with other CH
 // libraries on the same graph (evr-prepare --export-dimacs).
+#include <cstdio>
 #include <optional>
 #include <random>
 
@@ -40,6 +41,7 @@ int BenchCh(const std::vector<std::string>& args) {
   std::uniform_int_distribution<uint32_t> node(0, n.node_count() - 1);
   std::vector<double> micros;
   double settled = 0;
+  uint64_t distance_sum = 0;  // of the reachable pairs: equal sums for equal distances elsewhere
   int wrong = 0;
   for (int i = 0; i < queries; ++i) {
     const uint32_t s = node(rng), t = node(rng);
@@ -47,11 +49,13 @@ int BenchCh(const std::vector<std::string>& args) {
     const uint64_t d = query.Distance(s, t);
     micros.push_back(w.Seconds() * 1e6);
     settled += static_cast<double>(query.last_settled());
+    if (d != kInfDistance) distance_sum += d;
     if (i < checks) wrong += DijkstraPath(n, weights, s, t).distance == d ? 0 : 1;
   }
   Figure("ch query median", Percentile(micros, 50), "us");
   Figure("ch query p99", Percentile(micros, 99), "us");
   Figure("ch query settled nodes mean", settled / std::max(1, queries), "");
+  std::printf("ch query distance sum: %llu\n", static_cast<unsigned long long>(distance_sum));  // all digits
   Figure("ch queries unlike dijkstra", wrong, "");
   return wrong == 0 ? 0 : 1;
 }

@@ -12,15 +12,16 @@
 namespace evr {
 namespace {
 
-ChData BuildFor(const RoadNetworkView& n, std::span<const uint32_t> weights) {
+ChData BuildFor(const RoadNetworkView& n, std::span<const uint32_t> weights, const ChBuildOptions& options) {
   const std::vector<uint32_t> tails = n.ComputeTails();
-  return BuildContractionHierarchy(n.node_count(), tails, n.head, weights);
+  return BuildContractionHierarchy(n.node_count(), tails, n.head, weights, options);
 }
 
 // CH distances and unpacked paths against Dijkstra for `pairs` random pairs.
-void CheckAgainstDijkstra(const RoadNetworkView& n, Metric metric, int pairs, uint32_t seed) {
+void CheckAgainstDijkstra(const RoadNetworkView& n, Metric metric, int pairs, uint32_t seed,
+                          const ChBuildOptions& options = {}) {
   const std::vector<uint32_t> weights = ArcWeights(n, metric);
-  const ChData ch = BuildFor(n, weights);
+  const ChData ch = BuildFor(n, weights, options);
   REQUIRE(CheckCh(View(ch)).empty());
   ContractionHierarchyQuery query(View(ch));
   const std::vector<uint32_t> tails = n.ComputeTails();
@@ -85,6 +86,56 @@ TEST_CASE("CH: distances and paths equal Dijkstra on random networks", "[ch]") {
     CheckAgainstDijkstra(View(n), Metric::kTime, 60, seed);
     CheckAgainstDijkstra(View(n), Metric::kEnergy, 60, seed + 100);
   }
+}
+
+TEST_CASE("CH: exact whatever the witness limit and with every priority refresh deferred", "[ch]") {
+  // Settle limits of 1 leave most witnesses unfound (more shortcuts, same distances); an eager
+  // limit of 0 defers every neighbour's refresh to the queue's top.
+  ChBuildOptions options;
+  options.witness_settle_limit = 1;
+  options.priority_settle_limit = 1;
+  options.eager_update_pairs = 0;
+  for (uint32_t seed = 1; seed <= 10; ++seed) {
+    const RoadNetwork n = testing::RandomNetwork(seed, 9);
+    CheckAgainstDijkstra(View(n), Metric::kTime, 40, seed, options);
+  }
+}
+
+// A grid of two-way roads with `stations` charging stations at one point, which the network
+// build hangs on one road node: a star.
+RoadNetwork ColocatedStations(int stations) {
+  const Profile profile = *BuiltinProfile("autobahn");
+  RoadInput in;
+  constexpr uint32_t kSide = 6;
+  for (uint32_t y = 0; y < kSide; ++y) {
+    for (uint32_t x = 0; x < kSide; ++x) in.AddNode({49.0 + 0.01 * y, 8.0 + 0.015 * x});
+  }
+  for (uint32_t u = 0; u < kSide * kSide; ++u) {
+    if (u % kSide + 1 < kSide) in.AddWay({u, u + 1}, RoadClass::kPrimary, Direction::kBoth, 100);
+    if (u + kSide < kSide * kSide) in.AddWay({u, u + kSide}, RoadClass::kPrimary, Direction::kBoth, 80);
+  }
+  std::vector<StationInput> inputs;
+  for (int i = 0; i < stations; ++i) inputs.push_back({"s" + std::to_string(i), "", "", {49.021, 8.031}, 2, 50});
+  const PaperEnergyModel energy;
+  absl::StatusOr<RoadNetwork> n = BuildNetwork(in, inputs, profile, energy, {}, nullptr);
+  REQUIRE(n.ok());
+  return *std::move(n);
+}
+
+TEST_CASE("CH: many co-located stations, every one attached and all distances exact", "[ch]") {
+  constexpr int kStations = 400;
+  const RoadNetwork n = ColocatedStations(kStations);
+  REQUIRE(n.station_count() == kStations);
+  // Every station has its own node with one access arc to the same road node, and one back.
+  const uint32_t road = n.head[n.first_out[n.station_node[0]]];
+  for (uint32_t s = 0; s < n.station_count(); ++s) {
+    const uint32_t v = n.station_node[s];
+    REQUIRE(n.first_out[v + 1] - n.first_out[v] == 1);
+    REQUIRE(n.head[n.first_out[v]] == road);
+  }
+  // Random pairs are mostly stations: station to station through the star, and to the grid.
+  CheckAgainstDijkstra(View(n), Metric::kTime, 300, 3);
+  CheckAgainstDijkstra(View(n), Metric::kEnergy, 100, 4);
 }
 
 TEST_CASE("CH: a hand-drawn graph with a shortcut and a parallel arc", "[ch]") {

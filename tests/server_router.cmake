@@ -20,4 +20,11 @@ if(TARGET evr_router_service AND TARGET evr_csdb_service)
              $<TARGET_FILE:csdb-server> $<TARGET_FILE:evr-query> $<TARGET_FILE:evr-prepare>)
     set_tests_properties(router_cli PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endif()
+  # Data sets with valid checksums but broken indices, refused by --verify and both servers.
+  add_executable(evr-corrupt-dataset ${CMAKE_CURRENT_LIST_DIR}/corrupt_dataset.cc)
+  target_link_libraries(evr-corrupt-dataset PRIVATE evr_router)
+  evr_set_warnings(evr-corrupt-dataset)
+  add_test(NAME dataset_corrupt_cli COMMAND ${CMAKE_CURRENT_LIST_DIR}/dataset_corrupt_cli_test.sh
+           $<TARGET_FILE:evr-prepare> $<TARGET_FILE:evr-corrupt-dataset> $<TARGET_FILE:router-server>
+           $<TARGET_FILE:csdb-server>)
 endif()

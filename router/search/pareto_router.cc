@@ -156,6 +156,12 @@ std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_
   // The merged set cut at a budget is the Pareto set within it: whatever dominates a route uses
   // no more energy than it does.
   for (const PairPoint& p : data_.pairs->Lookup(from_station, to_station)) {
+    // The level is two bits of a varint, not checked at load (the bytes are not decoded then).
+    if (p.level >= levels_.size()) {
+      interrupted_ = absl::DataLossError(absl::StrCat("station pairs ", from_station, " -> ", to_station,
+                                                      " name a speed level the data set does not have"));
+      return {};
+    }
     if (p.cost.energy_mwh <= energy_budget_mwh) routes.push_back({p.cost, p.level, {}});
   }
   if (!with_paths) return routes;

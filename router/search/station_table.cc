@@ -37,13 +37,15 @@ std::vector<TableLabel> RoundForTable(std::vector<std::tuple<Cost, uint32_t>> po
 }
 
 std::vector<TableLabel> StationTableView::Lookup(uint32_t from, uint32_t to) const {
+  if (from >= station_count()) return {};
   const auto begin = pair_target.begin() + first_pair[from], end = pair_target.begin() + first_pair[from + 1];
   const auto it = std::lower_bound(begin, end, to);
   if (it == end || *it != to) return {};
   const size_t pair = static_cast<size_t>(it - pair_target.begin());
   std::span<const uint8_t> data = bytes.subspan(first_byte[pair], first_byte[pair + 1] - first_byte[pair]);
   size_t pos = 0;
-  std::vector<TableLabel> labels(GetVarint(data, &pos));
+  // Each label takes at least two bytes, so a corrupt count cannot make us allocate more.
+  std::vector<TableLabel> labels(std::min<uint64_t>(GetVarint(data, &pos), data.size() / 2));
   for (size_t i = 0; i < labels.size(); ++i) {
     const uint64_t packed = GetVarint(data, &pos), de = GetVarint(data, &pos);
     labels[i].level = static_cast<uint32_t>(packed & 3);

@@ -2,8 +2,10 @@
 // is written, read back and checked. The in-memory types live in search/; only their files here.
 #include "router/storage/routing_sections.h"
 
+#include <span>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "router/storage/network_io.h"
@@ -81,29 +83,56 @@ void ForEachPairsArray(Fn&& fn, auto& p) {
   fn("pairs.budget_mwh", p.budget_mwh);
 }
 
-// The first inconsistency of a station-pairs view, or empty.
-std::string CheckStationPairs(const StationPairsView& p, uint32_t station_count) {
-  if (p.first_pair.size() != size_t{station_count} + 1 || p.first_pair[0] != 0 ||
-      p.first_pair.back() != p.pair_target.size()) {
-    return "pair offsets do not match the stations";
+// CSR offsets into an array of `size` elements: from 0 to `size`, never falling. Checked before
+// any loop walks them, so that a corrupt middle offset cannot index past its array.
+template <typename T>
+std::string CheckOffsets(std::span<const T> first, uint64_t size, absl::string_view what) {
+  if (first.empty() || first[0] != 0 || first.back() != size) return absl::StrCat(what, " offsets do not span ", size);
+  for (size_t i = 0; i + 1 < first.size(); ++i) {
+    if (first[i] > first[i + 1]) return absl::StrCat(what, " offsets fall at ", i);
   }
-  if (p.budget_mwh.size() != 1) return "no budget";
-  if (p.first_byte.size() != p.pair_target.size() + 1 || p.first_byte[0] != 0 ||
-      p.first_byte.back() != p.bytes.size()) {
-    return "byte offsets do not match the pairs";
-  }
+  return "";
+}
+
+// The station table and the station pairs share their index: per station a sorted row of
+// target stations, per pair a byte range. The first inconsistency, or empty.
+template <typename View>
+std::string CheckPairIndex(const View& p, uint32_t station_count) {
+  if (p.first_pair.size() != size_t{station_count} + 1) return "pair offsets do not match the stations";
+  if (p.first_byte.size() != p.pair_target.size() + 1) return "byte offsets do not match the pairs";
+  if (std::string problem = CheckOffsets(p.first_pair, p.pair_target.size(), "pair"); !problem.empty()) return problem;
+  if (std::string problem = CheckOffsets(p.first_byte, p.bytes.size(), "byte"); !problem.empty()) return problem;
   for (uint32_t s = 0; s < station_count; ++s) {
-    if (p.first_pair[s] > p.first_pair[s + 1]) return absl::StrCat("pair offsets fall at station ", s);
     for (uint32_t i = p.first_pair[s]; i < p.first_pair[s + 1]; ++i) {
       if (p.pair_target[i] >= station_count || (i > p.first_pair[s] && p.pair_target[i] <= p.pair_target[i - 1])) {
         return absl::StrCat("targets of station ", s, " out of range or unsorted");
       }
     }
   }
-  for (size_t i = 0; i + 1 < p.first_byte.size(); ++i) {
-    if (p.first_byte[i] > p.first_byte[i + 1]) return absl::StrCat("byte offsets fall at pair ", i);
-  }
   return "";
+}
+
+// The first inconsistency of a station-pairs view, or empty.
+std::string CheckStationPairs(const StationPairsView& p, uint32_t station_count) {
+  if (p.budget_mwh.size() != 1) return "no budget";
+  return CheckPairIndex(p, station_count);
+}
+
+// Whether following parents from every label of a tree ends at a root: a corrupt parent could
+// make path unpacking loop for ever. Parents are in range already. Linear: each label is walked
+// once, marked 1 while on the current walk and 2 once known to end at a root.
+bool ParentsEndAtRoots(std::span<const uint32_t> parent, std::vector<uint8_t>* state) {
+  state->assign(parent.size(), 0);
+  for (uint32_t l = 0; l < parent.size(); ++l) {
+    uint32_t x = l;
+    while (x != kNoParetoArc && (*state)[x] == 0) {
+      (*state)[x] = 1;
+      x = parent[x];
+    }
+    if (x != kNoParetoArc && (*state)[x] == 1) return false;
+    for (x = l; x != kNoParetoArc && (*state)[x] == 1; x = parent[x]) (*state)[x] = 2;
+  }
+  return true;
 }
 
 }  // namespace
@@ -118,7 +147,7 @@ absl::StatusOr<StationPairsView> StationPairsFromDataSet(const DataSet& dataset,
   const auto for_each = [](auto&& fn, auto& v) { ForEachPairsArray(fn, v); };
   if (absl::Status status = GetSections(dataset, "", for_each, &view); !status.ok()) return status;
   if (std::string problem = CheckStationPairs(view, station_count); !problem.empty()) {
-    return absl::DataLossError(absl::StrCat("station pairs are inconsistent: ", problem));
+    return absl::DataLossError(absl::StrCat("station pairs 'pairs.*' are inconsistent: ", problem));
   }
   return view;
 }
@@ -153,6 +182,10 @@ std::string CheckCh(const ChView& ch) {
     return "downward arrays differ in size";
   }
   if (ch.unpack_first.size() != ch.unpack_second.size()) return "unpack arrays differ in size";
+  if (std::string problem = CheckOffsets(ch.first_up, ch.up_head.size(), "upward"); !problem.empty()) return problem;
+  if (std::string problem = CheckOffsets(ch.first_down, ch.down_tail.size(), "downward"); !problem.empty()) {
+    return problem;
+  }
   for (size_t v = 0; v < n; ++v) {
     if (ch.rank[v] >= n || ch.order[ch.rank[v]] != v) return absl::StrCat("rank/order mismatch at node ", v);
   }
@@ -212,6 +245,7 @@ std::string CheckParetoCh(const ParetoChView& ch) {
         g.energy.size() != g.other.size() || g.arc.size() != g.other.size()) {
       return absl::StrCat(g.name, " arrays differ in size");
     }
+    if (std::string problem = CheckOffsets(g.first, g.other.size(), g.name); !problem.empty()) return problem;
     for (size_t r = 0; r < n; ++r) {
       for (uint32_t i = g.first[r]; i < g.first[r + 1]; ++i) {
         if (g.other[i] >= n || g.arc[i] >= arcs || (g.upward && g.other[i] <= r)) {
@@ -247,6 +281,11 @@ absl::StatusOr<StationTreesView> StationTreesFromDataSet(const DataSet& dataset,
       view.arc.size() != view.cost.size()) {
     return absl::DataLossError(absl::StrCat("station trees '", prefix, "' are inconsistent"));
   }
+  std::string problem = CheckOffsets(view.first_node, view.node_rank.size(), "node");
+  if (problem.empty()) problem = CheckOffsets(view.first_cost, view.cost.size(), "label");
+  if (!problem.empty()) {
+    return absl::DataLossError(absl::StrCat("station trees '", prefix, "' are inconsistent: ", problem));
+  }
   return view;
 }
 
@@ -255,15 +294,14 @@ void AddStationTableSections(const StationTableData& table, DataSetWriter* write
       writer, "", [](auto&& fn, const auto& d) { ForEachTableArray(fn, d); }, table);
 }
 
-absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset) {
+absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset, uint32_t station_count) {
   StationTableView view;
   const auto for_each = [](auto&& fn, auto& v) { ForEachTableArray(fn, v); };
   if (absl::Status status = GetSections(dataset, "", for_each, &view); !status.ok()) {
     return status;
   }
-  if (view.first_pair.empty() || view.first_pair.back() != view.pair_target.size() ||
-      view.first_byte.size() != view.pair_target.size() + 1 || view.first_byte.back() != view.bytes.size()) {
-    return absl::DataLossError("station table is inconsistent");
+  if (std::string problem = CheckPairIndex(view, station_count); !problem.empty()) {
+    return absl::DataLossError(absl::StrCat("station table 'table.*' is inconsistent: ", problem));
   }
   return view;
 }
@@ -282,6 +320,7 @@ std::string CheckParetoChAgainstNetwork(const ParetoChView& ch, const RoadNetwor
 
 std::string CheckStationTrees(const StationTreesView& trees, const ParetoChView& ch) {
   const size_t count = trees.first_node.empty() ? 0 : trees.first_node.size() - 1;
+  std::vector<uint8_t> state;  // ParentsEndAtRoots' marks, reused from tree to tree
   for (size_t t = 0; t < count; ++t) {
     const uint32_t n0 = trees.first_node[t], n1 = trees.first_node[t + 1];
     const uint32_t c0 = trees.first_cost[t], c1 = trees.first_cost[t + 1];
@@ -306,6 +345,7 @@ std::string CheckStationTrees(const StationTreesView& trees, const ParetoChView&
         return absl::StrCat("tree ", t, ": label ", c - c0, " has a parent or arc out of range");
       }
     }
+    if (!ParentsEndAtRoots(trees.parent.subspan(c0, labels), &state)) return absl::StrCat("tree ", t, ": parents loop");
   }
   return "";
 }
@@ -352,7 +392,7 @@ absl::StatusOr<RoutingData> LoadRoutingData(const DataSet& dataset) {
     data.pairs = *pairs;
   }
   if (dataset.Has("table.first_pair")) {
-    absl::StatusOr<StationTableView> table = StationTableFromDataSet(dataset);
+    absl::StatusOr<StationTableView> table = StationTableFromDataSet(dataset, data.network.station_count());
     if (!table.ok()) return table.status();
     data.table = *table;
   }

@@ -31,7 +31,8 @@ void AddStationTreesSections(const StationTreesData& trees, absl::string_view pr
 absl::StatusOr<StationTreesView> StationTreesFromDataSet(const DataSet& dataset, absl::string_view prefix);
 
 void AddStationTableSections(const StationTableData& table, DataSetWriter* writer);
-absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset);
+// Checks offsets, targets (below `station_count`, sorted per row) and sizes, as for the pairs.
+absl::StatusOr<StationTableView> StationTableFromDataSet(const DataSet& dataset, uint32_t station_count);
 
 void AddStationPairsSections(const StationPairsData& pairs, DataSetWriter* writer);
 // Checks offsets, targets (below `station_count`, sorted per row) and sizes.

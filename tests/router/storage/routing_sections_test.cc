@@ -1,5 +1,6 @@
 // Data sets whose checksums are valid but whose indices are not are refused at load, with the
-// section named (the issue's two cases: a tree's label offset, a Pareto CH arc's network arc).
+// section named (the issue's two cases: a tree's label offset, a Pareto CH arc's network arc; then
+// one index of every other section: offsets, parent loops, ids beyond their counts).
 #include "router/storage/routing_sections.h"
 
 #include <filesystem>
@@ -11,6 +12,8 @@
 #include "router/network/metric.h"
 #include "router/precompute/ch_build.h"
 #include "router/precompute/pareto_ch_build.h"
+#include "router/precompute/station_pairs_build.h"
+#include "router/precompute/station_table_build.h"
 #include "router/precompute/station_trees_build.h"
 #include "router/storage/network_io.h"
 #include "tests/map_fixtures.h"
@@ -23,14 +26,20 @@ struct Parts {
   ChData ch;
   ParetoChData pch;
   StationTreesData trees;
+  StationTableData table;
+  StationPairsData pairs;
 };
 
 Parts MakeParts() {
-  Parts p{testing::RandomNetwork(12, 12, 6), {}, {}, {}};
+  Parts p{testing::RandomNetwork(12, 12, 6), {}, {}, {}, {}, {}};
   const RoadNetworkView n = View(p.network);
   p.ch = BuildContractionHierarchy(n.node_count(), n.ComputeTails(), n.head, ArcWeights(n, Metric::kTime));
   p.pch = BuildParetoCh(n);
   p.trees = BuildStationTrees(View(p.pch), n.station_node, 100'000'000, 1);
+  const StationTreesView levels[] = {View(p.trees)};
+  p.table = BuildStationTable(levels, 1);
+  const float level_caps[] = {0};
+  p.pairs = BuildStationPairs(n, level_caps, 100'000'000, 1);
   return p;
 }
 
@@ -44,6 +53,8 @@ absl::Status WriteAndLoad(const Parts& p) {
   AddChSections(p.ch, "ch.energy", &writer);
   AddParetoChSections(p.pch, "pch.0", &writer);
   AddStationTreesSections(p.trees, "trees.0", &writer);
+  AddStationTableSections(p.table, &writer);
+  AddStationPairsSections(p.pairs, &writer);
   if (absl::Status s = writer.Write(path); !s.ok()) return s;
   absl::StatusOr<DataSet> ds = DataSet::Open(path);
   std::filesystem::remove(path);
@@ -89,6 +100,54 @@ TEST_CASE("Routing sections: a Pareto CH arc naming no network arc is refused, n
         }
       },
       "pch.0");
+}
+
+// The middle one of a CSR offset array set past its end: every later row would start there.
+void BreakOffsets(auto& first) { first[first.size() / 2] = 0x7fffffff; }
+
+TEST_CASE("Routing sections: offsets that fall are refused, naming the section", "[storage]") {
+  CheckRefused([](Parts& p) { BreakOffsets(p.ch.first_up); }, "ch.time");
+  CheckRefused([](Parts& p) { BreakOffsets(p.ch.first_down); }, "ch.time");
+  CheckRefused([](Parts& p) { BreakOffsets(p.pch.first_up); }, "pch.0");
+  CheckRefused([](Parts& p) { BreakOffsets(p.pch.first_down); }, "pch.0");
+  CheckRefused([](Parts& p) { BreakOffsets(p.pch.first_core); }, "pch.0");
+  CheckRefused([](Parts& p) { BreakOffsets(p.trees.first_node); }, "trees.0");
+  CheckRefused([](Parts& p) { BreakOffsets(p.trees.first_cost); }, "trees.0");
+  CheckRefused([](Parts& p) { BreakOffsets(p.table.first_pair); }, "table.");
+  CheckRefused([](Parts& p) { BreakOffsets(p.table.first_byte); }, "table.");
+  CheckRefused([](Parts& p) { BreakOffsets(p.pairs.first_pair); }, "pairs.");
+  CheckRefused([](Parts& p) { BreakOffsets(p.pairs.first_byte); }, "pairs.");
+}
+
+TEST_CASE("Routing sections: a tree whose parents loop is refused", "[storage]") {
+  // Parents in range but in a cycle: unpacking a path from such a label would never end.
+  CheckRefused(
+      [](Parts& p) {
+        const StationTreesData& t = p.trees;
+        for (size_t tree = 0; tree + 1 < t.first_cost.size(); ++tree) {
+          const uint32_t c0 = t.first_cost[tree];
+          for (uint32_t c = c0; c < t.first_cost[tree + 1]; ++c) {
+            if (t.parent[c] == kNoParetoArc) continue;
+            // The label's parent now points back at the label: parent -> label -> parent.
+            p.trees.parent[c0 + t.parent[c]] = c - c0;
+            return;
+          }
+        }
+        FAIL("no tree with a label below its root");
+      },
+      "trees.0");
+  CheckRefused(
+      [](Parts& p) {
+        // The last label its own parent.
+        const uint32_t c0 = p.trees.first_cost[p.trees.first_cost.size() - 2];
+        p.trees.parent.back() = static_cast<uint32_t>(p.trees.parent.size() - 1 - c0);
+      },
+      "trees.0");
+}
+
+TEST_CASE("Routing sections: table and pair targets beyond the stations are refused", "[storage]") {
+  CheckRefused([](Parts& p) { p.table.pair_target[p.table.pair_target.size() / 2] = 0x7fffffff; }, "table.");
+  CheckRefused([](Parts& p) { p.pairs.pair_target[p.pairs.pair_target.size() / 2] = 0x7fffffff; }, "pairs.");
 }
 
 }  // namespace

@@ -121,12 +121,14 @@ void ParetoChQuery::Search(uint32_t rank, bool forward, uint64_t budget, double 
         }
       }
     }
-    auto relax = [&](std::span<const uint32_t> first, std::span<const uint32_t> other, std::span<const uint32_t> time,
+    // The bindings by copy: clang 14 (the fuzz build's) cannot capture structured bindings.
+    auto relax = [&, time0 = t, energy0 = e, from = index](
+                     std::span<const uint32_t> first, std::span<const uint32_t> other, std::span<const uint32_t> time,
                      std::span<const uint32_t> energy, std::span<const uint32_t> arc) {
       for (uint32_t i = first[r]; i < first[r + 1]; ++i) {
-        const Cost c{t + time[i], e + energy[i]};
+        const Cost c{time0 + time[i], energy0 + energy[i]};
         if (c.energy_mwh > budget || c.energy_mwh >= min_energy_[other[i]] || pruned(c)) continue;
-        labels_.push_back({c, other[i], index, arc[i]});
+        labels_.push_back({c, other[i], from, arc[i]});
         heap.emplace_back(c.time_ms, c.energy_mwh, static_cast<uint32_t>(labels_.size() - 1));
         std::push_heap(heap.begin(), heap.end(), std::greater<>());
       }

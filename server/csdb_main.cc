@@ -27,7 +27,7 @@ namespace {
 constexpr char kUsage[] = R"(usage:
   csdb-server --listen ADDR --store PATH (--dataset FILE | --stations FILE)
               [--station-type fast|normal|all] [--token-file FILE [--protect-vehicle-reads]] [--tls-cert FILE --tls-key FILE]
-              [--sync full|normal] [--drain-s S] [--port-file FILE]
+              [--sync full|normal] [--max-queue N] [--drain-s S] [--port-file FILE]
               [--log-level debug|info|warn|error] [--http-listen ADDR [--http-port-file FILE]]
               [--metrics-listen ADDR [--metrics-port-file FILE]]
 
@@ -37,6 +37,9 @@ id,name,lat,lon,points,kw CSV. Station i of the source is "stations/i".
 Writes need the bearer token of --token-file FILE or $EVR_TOKEN when one is set (--token T works
 too, but shows the token in the process list, with a warning).
 --listen 127.0.0.1:0 picks a free port; --port-file writes the port there once serving.
+--max-queue bounds the calls in progress at once (default 256; 0: no limit; a write counts until
+it is on disk, Watch streams do not count); a call beyond is RESOURCE_EXHAUSTED at once, so that
+a burst cannot hold every call past its deadline.
 --http-listen also serves the API as HTTP/JSON (POST /v1/waits, GET /v1/stations/{id}, ...; writes
 need the same bearer token) and Prometheus metrics (GET /metrics), off by default;
 --metrics-listen serves GET /metrics alone.
@@ -73,6 +76,13 @@ void AddFlags(Flags& flags, Options& o) {
                "ListVehicleStops and Watch need the token too (they show where a vehicle will be)");
   flags.String("--tls-cert", "FILE", &o.server.tls_cert_file, "TLS certificate (PEM)");
   flags.String("--tls-key", "FILE", &o.server.tls_key_file, "TLS private key (PEM)");
+  flags.Value("--max-queue", "N", "calls that may be in progress at once; beyond, RESOURCE_EXHAUSTED (default 256)",
+              [&o](const std::string& v) {
+                if (!IntIn(&o.server.max_queue, 0, 1'000'000)(v).ok()) {
+                  return absl::InvalidArgumentError("must be a number in [0, 1000000]");
+                }
+                return absl::OkStatus();
+              });
   flags.Value("--sync", "full|normal", "SQLite synchronous mode (default full)", [&o](const std::string& v) {
     if (v != "full" && v != "normal") return absl::InvalidArgumentError("must be full or normal");
     o.sync_full = v == "full";

@@ -60,7 +60,8 @@ absl::StatusOr<std::unique_ptr<CsdbServer>> CsdbServer::Start(csdb::Database* db
     return absl::InvalidArgumentError("protecting the vehicle reads needs a token");
   }
   std::unique_ptr<CsdbServer> s(new CsdbServer());
-  s->service_ = std::make_unique<CsdbService>(db, CsdbService::Options{options.token, options.protect_vehicle_reads});
+  s->service_ = std::make_unique<CsdbService>(
+      db, CsdbService::Options{options.token, options.protect_vehicle_reads, options.max_queue});
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;

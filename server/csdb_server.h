@@ -19,7 +19,9 @@ struct CsdbServerOptions {
   std::string token;                        // bearer token for write methods
   std::string tls_cert_file, tls_key_file;  // both set: TLS, else plaintext
   bool protect_vehicle_reads = false;       // with a token: ListVehicleStops and Watch need it too
-  Metrics* metrics = nullptr;               // counts every call when set; must outlive the server
+  // Unary calls in the service at once (a write until durable); beyond, RESOURCE_EXHAUSTED. 0: no limit.
+  int max_queue = CsdbService::kDefaultMaxQueue;
+  Metrics* metrics = nullptr;  // counts every call when set; must outlive the server
 };
 
 // A running csdb gRPC server: the Csdb service, grpc.health.v1 and server reflection.
@@ -36,6 +38,8 @@ class CsdbServer {
     args.SetMaxReceiveMessageSize(-1);
     return server_->InProcessChannel(args);
   }
+  // Calls refused because --max-queue calls were already in progress.
+  uint64_t rejected_calls() const { return service_->rejected_calls(); }
   // Health NOT_SERVING, Watch streams ended, in-flight calls drained until `drain` has passed.
   void Shutdown(std::chrono::milliseconds drain);
 

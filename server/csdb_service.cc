@@ -105,7 +105,7 @@ CsdbService::CsdbService(csdb::Database* db, Options options) : db_(db), options
 
 CsdbService::~CsdbService() { Shutdown(); }
 
-grpc::Status CsdbService::Admit(grpc::CallbackServerContext* ctx, bool needs_token) const {
+grpc::Status CsdbService::Admit(grpc::CallbackServerContext* ctx, bool needs_token, PlaceHandle* place) {
   if (ctx->deadline() < std::chrono::system_clock::now()) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline passed before the call was handled");
   }
@@ -120,15 +120,27 @@ grpc::Status CsdbService::Admit(grpc::CallbackServerContext* ctx, bool needs_tok
       return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "wrong bearer token");
     }
   }
+  if (place == nullptr) return grpc::Status::OK;
+  // Taken first, checked after: the count never stays above the limit for an admitted call.
+  const int before = places_taken_.fetch_add(1, std::memory_order_relaxed);
+  *place = std::make_shared<Place>(&places_taken_);
+  if (options_.max_queue > 0 && before >= options_.max_queue) {
+    place->reset();
+    rejected_.fetch_add(1, std::memory_order_relaxed);
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        absl::StrCat("the CSDB is overloaded: ", options_.max_queue,
+                                     " calls are already in progress (--max-queue); retry later"));
+  }
   return grpc::Status::OK;
 }
 
-void CsdbService::FinishWhenDurable(grpc::ServerUnaryReactor* reactor, const absl::StatusOr<csdb::Written>& written) {
+void CsdbService::FinishWhenDurable(grpc::ServerUnaryReactor* reactor, PlaceHandle place,
+                                    const absl::StatusOr<csdb::Written>& written) {
   if (!written.ok()) {
     reactor->Finish(ToGrpc(written.status()));
     return;
   }
-  db_->WhenDurable(*written, [reactor](absl::Status s) {
+  db_->WhenDurable(*written, [reactor, place = std::move(place)](absl::Status s) {
     if (s.ok()) {
       reactor->Finish(grpc::Status::OK);
     } else {
@@ -138,11 +150,13 @@ void CsdbService::FinishWhenDurable(grpc::ServerUnaryReactor* reactor, const abs
 }
 
 // Unary handlers share one shape: admit, parse, call the core, answer.
-#define EVR_ADMIT(write)                                           \
-  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();       \
-  if (grpc::Status admitted = Admit(ctx, write); !admitted.ok()) { \
-    reactor->Finish(admitted);                                     \
-    return reactor;                                                \
+// `place` is held until the handler returns (FinishWhenDurable takes it on, for writes).
+#define EVR_ADMIT(write)                                                   \
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();               \
+  PlaceHandle place;                                                       \
+  if (grpc::Status admitted = Admit(ctx, write, &place); !admitted.ok()) { \
+    reactor->Finish(admitted);                                             \
+    return reactor;                                                        \
   }
 #define EVR_ASSIGN_OR_FINISH(lhs, expr)         \
   auto lhs##_or = (expr);                       \
@@ -232,7 +246,7 @@ grpc::ServerUnaryReactor* CsdbService::CreateScenario(grpc::CallbackServerContex
   EVR_CHECK_OR_FINISH(CheckLength(req->scenario_id(), "scenario_id", kMaxResourceNameBytes));
   csdb::ScenarioRow row{req->scenario_id(), req->scenario().weekday_statistics(), req->scenario().learn_statistics()};
   FillScenario(row, resp);
-  FinishWhenDurable(reactor, db_->CreateScenario(row));
+  FinishWhenDurable(reactor, place, db_->CreateScenario(row));
   return reactor;
 }
 
@@ -261,7 +275,7 @@ grpc::ServerUnaryReactor* CsdbService::ResetScenario(grpc::CallbackServerContext
   EVR_ASSIGN_OR_FINISH(name, ParseScenarioName(req->name()));
   EVR_ASSIGN_OR_FINISH(row, db_->GetScenario(name));
   FillScenario(row, resp);
-  FinishWhenDurable(reactor, db_->ResetScenario(name, req->keep_statistics()));
+  FinishWhenDurable(reactor, place, db_->ResetScenario(name, req->keep_statistics()));
   return reactor;
 }
 
@@ -270,7 +284,7 @@ grpc::ServerUnaryReactor* CsdbService::DeleteScenario(grpc::CallbackServerContex
                                                       csdbpb::DeleteScenarioResponse*) {
   EVR_ADMIT(true);
   EVR_ASSIGN_OR_FINISH(name, ParseScenarioName(req->name()));
-  FinishWhenDurable(reactor, db_->DropScenario(name));
+  FinishWhenDurable(reactor, place, db_->DropScenario(name));
   return reactor;
 }
 
@@ -303,7 +317,7 @@ grpc::ServerUnaryReactor* CsdbService::AnnounceStops(grpc::CallbackServerContext
   resp->set_unchanged(result.unchanged);
   resp->set_past(result.past);
   resp->set_removed(result.removed);
-  FinishWhenDurable(reactor, written);
+  FinishWhenDurable(reactor, place, written);
   return reactor;
 }
 
@@ -319,7 +333,7 @@ grpc::ServerUnaryReactor* CsdbService::CancelStops(grpc::CallbackServerContext* 
       db_->CancelStops(scenario, req->vehicle(), req->trip(),
                        req->has_index() ? std::optional<uint32_t>(req->index()) : std::nullopt, now, &removed);
   resp->set_removed(removed);
-  FinishWhenDurable(reactor, written);
+  FinishWhenDurable(reactor, place, written);
   return reactor;
 }
 
@@ -367,7 +381,7 @@ grpc::ServerUnaryReactor* CsdbService::ReportStatus(grpc::CallbackServerContext*
     }
     updates.push_back({p.charge_point(), status, end});
   }
-  FinishWhenDurable(reactor, db_->ReportStatus(scenario, station, updates, now));
+  FinishWhenDurable(reactor, place, db_->ReportStatus(scenario, station, updates, now));
   return reactor;
 }
 
@@ -380,7 +394,7 @@ grpc::ServerUnaryReactor* CsdbService::ImportStatistics(grpc::CallbackServerCont
   size_t rows = 0;
   absl::StatusOr<csdb::Written> written = db_->ImportStatistics(scenario, req->csv(), now, &rows);
   resp->set_rows(static_cast<int32_t>(rows));
-  FinishWhenDurable(reactor, written);
+  FinishWhenDurable(reactor, place, written);
   return reactor;
 }
 

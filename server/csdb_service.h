@@ -1,6 +1,7 @@
 #ifndef EVROUTE_SERVER_CSDB_SERVICE_H_
 #define EVROUTE_SERVER_CSDB_SERVICE_H_
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -17,6 +18,11 @@ namespace csdbpb = ::evr::csdb::v1;
 
 // The CSDB over gRPC (callback API): parses requests into core types, calls csdb::Database,
 // writes the answer. Writes are acknowledged only when the store has them on disk.
+//
+// Overload: a unary call holds one of `max_queue` places from its admission until its handler
+// returns or, for a write, until the store has it on disk; a call that finds them all taken is
+// RESOURCE_EXHAUSTED at once, so that a burst queued on the database's locks or on the disk
+// cannot push every call past its deadline (the router's --max-queue, for the CSDB).
 class CsdbService final : public csdbpb::Csdb::CallbackService {
  public:
   struct Options {
@@ -24,12 +30,16 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
     // With a token: ListVehicleStops and Watch need it too, since they show where a vehicle
     // will be (a vehicle's stops are personal data; the station-level reads stay open).
     bool protect_vehicle_reads = false;
+    int max_queue = kDefaultMaxQueue;  // unary calls in the service at once; 0: no limit
   };
+  static constexpr int kDefaultMaxQueue = 256;
   CsdbService(csdb::Database* db, Options options);
   ~CsdbService() override;
 
   // Ends every Watch stream (UNAVAILABLE) so that the server can shut down.
   void Shutdown();
+  // Calls refused because `max_queue` calls were already in the service.
+  uint64_t rejected_calls() const { return rejected_.load(std::memory_order_relaxed); }
 
   grpc::ServerUnaryReactor* GetStation(grpc::CallbackServerContext* ctx, const csdbpb::GetStationRequest* req,
                                        csdbpb::Station* resp) override;
@@ -74,10 +84,25 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
   class WatchReactor;
   friend class WatchReactor;
 
-  // Checks the deadline and, when `needs_token` (writes, protected vehicle reads), the bearer token.
-  grpc::Status Admit(grpc::CallbackServerContext* ctx, bool needs_token) const;
-  // Finishes `reactor` once `written` is durable.
-  void FinishWhenDurable(grpc::ServerUnaryReactor* reactor, const absl::StatusOr<csdb::Written>& written);
+  // One admitted unary call's place among `max_queue`, given back when the last copy goes.
+  class Place {
+   public:
+    explicit Place(std::atomic<int>* taken) : taken_(taken) {}
+    Place(const Place&) = delete;
+    Place& operator=(const Place&) = delete;
+    ~Place() { taken_->fetch_sub(1, std::memory_order_relaxed); }
+
+   private:
+    std::atomic<int>* taken_;
+  };
+  using PlaceHandle = std::shared_ptr<Place>;
+
+  // Checks the deadline and, when `needs_token` (writes, protected vehicle reads), the bearer
+  // token; with `place`, takes one of `max_queue` places into it (RESOURCE_EXHAUSTED if none).
+  grpc::Status Admit(grpc::CallbackServerContext* ctx, bool needs_token, PlaceHandle* place = nullptr);
+  // Finishes `reactor` once `written` is durable, and only then gives its place back.
+  void FinishWhenDurable(grpc::ServerUnaryReactor* reactor, PlaceHandle place,
+                         const absl::StatusOr<csdb::Written>& written);
   void Forget(WatchReactor* reactor);
 
   csdb::Database* db_;
@@ -85,6 +110,8 @@ class CsdbService final : public csdbpb::Csdb::CallbackService {
   std::mutex watches_mu_;
   std::set<WatchReactor*> watches_;
   bool shutting_down_ = false;
+  std::atomic<int> places_taken_{0};
+  std::atomic<uint64_t> rejected_{0};
 };
 
 // Resource names: "stations/17" -> 17, "scenarios/x" (or "") -> "x" ("default").

@@ -19,6 +19,15 @@ if(TARGET evr_csdb AND EVR_CSDB_TEST_SOURCES)
   catch_discover_tests(evr_csdb_tests TEST_PREFIX "csdb: " PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
+# The bound on calls in progress (--max-queue): a binary of its own, with a store that holds writes.
+if(TARGET evr_csdb_service)
+  add_executable(evr_csdb_overload_tests ${CMAKE_CURRENT_SOURCE_DIR}/csdb_overload_test.cc)
+  target_link_libraries(evr_csdb_overload_tests PRIVATE evr_csdb_service evr_test_main Threads::Threads)
+  target_compile_definitions(evr_csdb_overload_tests PRIVATE EVR_CSDB_SERVICE=1)
+  evr_set_warnings(evr_csdb_overload_tests)
+  catch_discover_tests(evr_csdb_overload_tests TEST_PREFIX "csdb: ")
+endif()
+
 # The bearer token out of the command line, protected vehicle reads and oversized station rows,
 # with the real programs.
 if(TARGET csdb-server AND TARGET csdb-call)

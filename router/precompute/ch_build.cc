@@ -119,8 +119,8 @@ class Contractor {
       neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
       for (uint32_t u : neighbours) {
         if (contracted_[u]) continue;
-        std::erase_if(out_[u], [v](const DynArc& a) { return a.other == v; });
-        std::erase_if(in_[u], [v](const DynArc& a) { return a.other == v; });
+        std::erase_if(out_[u], [gone = v](const DynArc& a) { return a.other == gone; });
+        std::erase_if(in_[u], [gone = v](const DynArc& a) { return a.other == gone; });
         ++deleted_neighbors_[u];
         level_[u] = std::max(level_[u], level_[v] + 1);
       }

@@ -135,8 +135,8 @@ class ParetoContractor {
       neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
       live_labels_ -= out_[v].size() + in_[v].size();
       for (uint32_t u : neighbours) {
-        std::erase_if(out_[u], [v](const DynArc& a) { return a.other == v; });
-        std::erase_if(in_[u], [v](const DynArc& a) { return a.other == v; });
+        std::erase_if(out_[u], [gone = v](const DynArc& a) { return a.other == gone; });
+        std::erase_if(in_[u], [gone = v](const DynArc& a) { return a.other == gone; });
         ++deleted_[u];
         level_[u] = std::max(level_[u], level_[v] + 1);
       }

@@ -108,8 +108,9 @@ std::vector<std::pair<uint32_t, uint32_t>> RelativeNeighbourhoodGraph(std::span<
   for (const auto& [a, b] : GabrielGraph(points)) {
     const PlanePoint m{(points[a].x + points[b].x) / 2, (points[a].y + points[b].y) / 2};
     const double d2 = Dist2(points[a], points[b]);
-    const bool blocked = grid.Any(m, std::sqrt(d2) * 0.8661, [&](uint32_t c) {
-      return c != a && c != b && Dist2(points[c], points[a]) < d2 && Dist2(points[c], points[b]) < d2;
+    // The ends by copy: clang 14 (the fuzz build's) cannot capture structured bindings.
+    const bool blocked = grid.Any(m, std::sqrt(d2) * 0.8661, [&, pa = a, pb = b](uint32_t c) {
+      return c != pa && c != pb && Dist2(points[c], points[pa]) < d2 && Dist2(points[c], points[pb]) < d2;
     });
     if (!blocked) edges.emplace_back(a, b);
   }

@@ -35,6 +35,8 @@ constexpr char kUsage[] = R"(usage:
       [--strategy adaptive|min-charge|charge-80|full-charge|fastest|economic] [--min-kw KW]
       [--exclude stations/N ...] [--csdb ADDR | --no-csdb] [--waits-fallback] [--scenario S]
       [--statistics] [--json] [--geojson FILE]
+      [--end-soc X] [--min-arrival-soc X] [--min-charger-arrival-soc X] [--stop-overhead-s S]
+      [--aux-power-kw KW] [--consumption-factor F] [--via WAYPOINT[@DWELL_S] ...] [--alternatives N]
   evr-query [--router ADDR] pareto --from WAYPOINT --to WAYPOINT [--budget KWH] [--epsilon E]
       [--costs-only] [--json] [--geojson FILE]
   evr-query [--router ADDR] info [--stations] [--json]
@@ -52,6 +54,7 @@ struct Args {
   std::string command;
   std::map<std::string, std::string> values;
   std::vector<std::string> excluded;
+  std::vector<std::string> vias;
   bool json = false, statistics = false, no_csdb = false, stations = false, waits_fallback = false;
   bool costs_only = false;
 };
@@ -74,6 +77,13 @@ void AddFlags(Flags& flags, Args& a) {
                                            {"--preset", "NAME", "vehicle preset"},
                                            {"--soc", "X", "initial state of charge"},
                                            {"--reserve", "X", "reserve state of charge"},
+                                           {"--end-soc", "X", "the most a stop charges to (default 0.99)"},
+                                           {"--min-arrival-soc", "X", "least SOC at the destination"},
+                                           {"--min-charger-arrival-soc", "X", "least SOC at each stop"},
+                                           {"--stop-overhead-s", "S", "seconds added to every stop"},
+                                           {"--aux-power-kw", "KW", "auxiliary power (heating, A/C)"},
+                                           {"--consumption-factor", "F", "factor on B(v) energy"},
+                                           {"--alternatives", "N", "further plans with other stations"},
                                            {"--strategy", "NAME", "charging strategy"},
                                            {"--min-kw", "KW", "slowest station to use"},
                                            {"--csdb", "ADDR", "the CSDB for waits"},
@@ -91,6 +101,11 @@ void AddFlags(Flags& flags, Args& a) {
     a.excluded.push_back(v);
     return absl::OkStatus();
   });
+  flags.Repeated("--via", "WAYPOINT[@DWELL_S]", "an intermediate waypoint, in order; repeatable",
+                 [&a](const std::string& v) {
+                   a.vias.push_back(v);
+                   return absl::OkStatus();
+                 });
   flags.Switch("--json", &a.json, true, "print the response as protobuf JSON");
   flags.Switch("--statistics", &a.statistics, true, "plan with the CSDB's statistics");
   flags.Switch("--no-csdb", &a.no_csdb, true, "no waits");
@@ -225,6 +240,19 @@ absl::StatusOr<pb::Strategy> ParseStrategy(const std::string& name) {
   return it->second;
 }
 
+// --via WAYPOINT or WAYPOINT@DWELL_S.
+absl::Status ParseVia(const std::string& text, pb::Via* out) {
+  const size_t at = text.rfind('@');
+  if (at != std::string::npos) {
+    double dwell = 0;
+    if (!absl::SimpleAtod(text.substr(at + 1), &dwell) || !std::isfinite(dwell)) {
+      return Usage(absl::StrCat("--via: the dwell after '@' must be seconds, got '", text.substr(at + 1), "'"));
+    }
+    out->set_dwell_s(dwell);
+  }
+  return ParseWaypoint(text.substr(0, at), "--via", out->mutable_point());
+}
+
 absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
   pb::PlanChargingRouteRequest req;
   if (absl::Status s = ParseWaypoint(a.values.at("--from"), "--from", req.mutable_origin()); !s.ok()) return s;
@@ -239,7 +267,12 @@ absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
   const std::pair<const char*, void (pb::Vehicle::*)(double)> numeric[] = {
       {"--battery", &pb::Vehicle::set_battery_kwh},
       {"--soc", &pb::Vehicle::set_initial_soc},
-      {"--reserve", &pb::Vehicle::set_reserve_soc}};
+      {"--reserve", &pb::Vehicle::set_reserve_soc},
+      {"--end-soc", &pb::Vehicle::set_end_soc},
+      {"--min-arrival-soc", &pb::Vehicle::set_min_arrival_soc},
+      {"--min-charger-arrival-soc", &pb::Vehicle::set_min_charger_arrival_soc},
+      {"--aux-power-kw", &pb::Vehicle::set_aux_power_kw},
+      {"--consumption-factor", &pb::Vehicle::set_consumption_factor}};
   for (const auto& [flag, setter] : numeric) {
     if (!a.values.count(flag)) continue;
     absl::StatusOr<double> x = Number(a, flag);
@@ -252,12 +285,27 @@ absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
     if (!s.ok()) return s.status();
     req.set_strategy(*s);
   }
+  if (a.values.count("--alternatives")) {
+    uint32_t n = 0;
+    if (!absl::SimpleAtoi(a.values.at("--alternatives"), &n)) {
+      return Usage(absl::StrCat("--alternatives must be a count, got '", a.values.at("--alternatives"), "'"));
+    }
+    req.set_alternatives(n);
+  }
+  if (a.values.count("--stop-overhead-s")) {
+    absl::StatusOr<double> s = Number(a, "--stop-overhead-s");
+    if (!s.ok()) return s.status();
+    req.set_stop_overhead_s(*s);
+  }
   if (a.values.count("--min-kw")) {
     absl::StatusOr<double> kw = Number(a, "--min-kw");
     if (!kw.ok()) return kw.status();
     req.mutable_station_filter()->set_min_power_kw(*kw);
   }
   for (const std::string& s : a.excluded) req.mutable_station_filter()->add_exclude_stations(s);
+  for (const std::string& text : a.vias) {
+    if (absl::Status s = ParseVia(text, req.add_vias()); !s.ok()) return s;
+  }
   pb::CsdbOptions* csdb = req.mutable_csdb();
   csdb->set_enabled(!a.no_csdb);
   if (a.values.count("--csdb")) csdb->set_address(a.values.at("--csdb"));
@@ -279,6 +327,11 @@ void PrintPlan(const pb::PlanChargingRouteResponse& r) {
                 l.route().energy_kwh(), l.soc_start(), l.soc_end());
     if (i < r.stops_size()) {
       const pb::Stop& s = r.stops(i);
+      if (s.has_via()) {
+        std::printf("  via %u %s  arrive %s  dwell %s\n", s.via(), s.station().empty() ? "(road)" : s.station().c_str(),
+                    Clock(s.arrival_time()).c_str(), Duration(s.dwell_s()).c_str());
+        if (s.charge_s() == 0) continue;
+      }
       std::printf("  stop %-14s %5.0f kW x%-2u arrive %s  wait %s  charge %s  SOC %.2f -> %.2f (+%.1f kWh)\n",
                   s.station().c_str(), s.max_power_kw(), s.charge_points(), Clock(s.arrival_time()).c_str(),
                   Duration(s.expected_wait_s()).c_str(), Duration(s.charge_s()).c_str(), s.soc_in(), s.soc_out(),
@@ -286,10 +339,23 @@ void PrintPlan(const pb::PlanChargingRouteResponse& r) {
     }
   }
   const pb::PlanTotals& t = r.totals();
-  std::printf("\ntotal %s (driving %s, waiting %s, charging %s), %.1f km, %.1f kWh, %d stops, arrival %s UTC\n",
+  std::string overhead;
+  if (t.overhead_s() > 0) absl::StrAppend(&overhead, ", stop overhead ", Duration(t.overhead_s()));
+  if (t.dwell_s() > 0) absl::StrAppend(&overhead, ", dwell at vias ", Duration(t.dwell_s()));
+  std::printf("\ntotal %s (driving %s, waiting %s, charging %s%s), %.1f km, %.1f kWh, %d stops, arrival %s UTC\n",
               Duration(t.total_s()).c_str(), Duration(t.driving_s()).c_str(), Duration(t.waiting_s()).c_str(),
-              Duration(t.charging_s()).c_str(), t.length_m() / 1000, t.energy_kwh(), r.stops_size(),
+              Duration(t.charging_s()).c_str(), overhead.c_str(), t.length_m() / 1000, t.energy_kwh(), r.stops_size(),
               Clock(t.arrival_time()).c_str());
+  for (int i = 0; i < r.alternatives_size(); ++i) {
+    const pb::AlternativePlan& alt = r.alternatives(i);
+    std::string stations;
+    for (const pb::Stop& s : alt.stops()) {
+      if (!s.station().empty()) absl::StrAppend(&stations, " ", s.station());
+    }
+    std::printf("alternative %d: total %s (charging %s, waiting %s), %d stops:%s\n", i + 1,
+                Duration(alt.totals().total_s()).c_str(), Duration(alt.totals().charging_s()).c_str(),
+                Duration(alt.totals().waiting_s()).c_str(), alt.stops_size(), stations.c_str());
+  }
   std::printf("search %.1f ms, %llu expanded, %llu waits asked in %llu CSDB calls\n", r.stats().search_ms(),
               static_cast<unsigned long long>(r.stats().expanded()),
               static_cast<unsigned long long>(r.stats().oracle_queries()),

@@ -67,8 +67,12 @@ components:
             battery_kwh: {type: number}
             initial_soc: {type: number}
             reserve_soc: {type: number}
-            end_soc: {type: number}
+            end_soc: {type: number, description: 'charging ends here, the most a stop charges to; default 0.99'}
             max_charge_kw: {type: number}
+            min_arrival_soc: {type: number, description: 'least SOC at the destination, [0, 1]; default 0'}
+            min_charger_arrival_soc: {type: number, description: 'least SOC at each charging stop, [0, 1]; default 0'}
+            aux_power_kw: {type: number, description: 'auxiliary power (kW, [0, 100]), adds aux_power_kw x driving time; default 0'}
+            consumption_factor: {type: number, description: 'factor on B(v) energy, (0, 10]; default 1'}
         strategy:
           type: string
           enum: [STRATEGY_UNSPECIFIED, STRATEGY_ADAPTIVE, STRATEGY_MIN_CHARGE, STRATEGY_CHARGE_80,
@@ -82,6 +86,16 @@ components:
             geojson: {type: boolean}
             nodes: {type: boolean}
         max_snap_distance_m: {type: number}
+        stop_overhead_s: {type: number, description: 'seconds added to every charging stop, [0, 86400]; default 0'}
+        vias:
+          type: array
+          description: 'intermediate waypoints, in order, at most 25'
+          items:
+            type: object
+            properties:
+              point: {$ref: '#/components/schemas/Waypoint'}
+              dwell_s: {type: number, description: 'seconds there, [0, 86400]; default 0'}
+        alternatives: {type: integer, description: 'further plans with other stations, at most 5; default 0'}
     PlanChargingRouteResponse:
       type: object
       description: evr.router.v1.PlanChargingRouteResponse (legs, stops, totals, stats)

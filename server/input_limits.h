@@ -5,6 +5,7 @@
 // their errors quote client input. A limit is checked before the value is used or echoed, so
 // that no call can make a server allocate, search or answer in proportion to an unchecked size.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "absl/status/status.h"
@@ -26,6 +27,8 @@ inline constexpr size_t kMaxErrorMessageBytes = 1024;
 
 // Lists.
 inline constexpr size_t kMaxExcludedStations = 10'000;  // PlanChargingRoute station_filter
+inline constexpr uint32_t kMaxAlternatives = 5;         // PlanChargingRoute alternatives: each costs re-plans
+inline constexpr size_t kMaxVias = 25;                  // PlanChargingRoute vias (HERE allows 20-ish, ABRP 25)
 
 // Absolute times (epoch seconds) outside [2000-01-01, 2100-01-01) are INVALID_ARGUMENT: far
 // enough for any simulation, near enough that no sum of durations overflows a plan's clock.
@@ -37,6 +40,10 @@ inline constexpr double kMaxSnapDistanceM = 100'000;  // max_snap_distance_m
 inline constexpr double kMinChargeKw = 1;             // vehicle.max_charge_kw, when set
 inline constexpr double kMaxChargeKw = 4'000;         // the megawatt charging standard's 3.75 MW, rounded up
 inline constexpr double kMaxBatteryKwh = 2'000;       // vehicle.battery_kwh (trucks carry ~600)
+inline constexpr double kMaxAuxPowerKw = 100;         // vehicle.aux_power_kw (a bus's heating is ~30)
+inline constexpr double kMaxConsumptionFactor = 10;   // vehicle.consumption_factor
+inline constexpr double kMaxStopOverheadS = 86'400;   // stop_overhead_s: a day
+inline constexpr double kMaxDwellS = 86'400;          // vias[].dwell_s: a day
 
 // `value` for an error message: at most kQuotedPrefixBytes of it, C-escaped, in quotes, with
 // its size when cut: 'stations/abc' or 'xxxxxxxx...' (1048576 bytes).

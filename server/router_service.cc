@@ -19,6 +19,7 @@
 #include "router/network/network_summary.h"
 #include "router/planner/planner.h"
 #include "server/input_limits.h"
+#include "server/router_trip.h"
 
 namespace evr::server {
 namespace {
@@ -137,6 +138,21 @@ void FillSnapped(const Resolved& r, routerpb::SnappedWaypoint* out) {
   out->set_distance_m(r.distance_m);
 }
 
+// The request's vias in order (their count and dwells checked by ToPlanRequest, before any
+// snapping), into the planner's request and, as resolved, into the response.
+absl::Status ResolveVias(const RoadNetworkView& net, const NodeSnapper& snapper,
+                         const routerpb::PlanChargingRouteRequest& req, const SnapBound& snap, PlanRequest* plan_req,
+                         routerpb::PlanChargingRouteResponse* resp) {
+  for (int i = 0; i < req.vias_size(); ++i) {
+    const std::string which = absl::StrCat("vias[", i, "]");
+    absl::StatusOr<Resolved> r = Resolve(net, snapper, req.vias(i).point(), snap, which.c_str());
+    if (!r.ok()) return r.status();
+    plan_req->vias.push_back({r->node, r->station, req.vias(i).dwell_s()});
+    FillSnapped(*r, resp->add_vias());
+  }
+  return absl::OkStatus();
+}
+
 // One route's numbers and, as asked, its geometry. Paths are unpacked unless the request wants
 // costs only: the length needs them.
 absl::Status FillRoute(const RoutingData& data, uint32_t source, const Cost& cost, uint32_t level,
@@ -199,7 +215,7 @@ absl::Status CheckVehicleRanges(const routerpb::Vehicle& v) {
     return absl::InvalidArgumentError(absl::StrCat("vehicle.max_charge_kw must be in [", kMinChargeKw, ", ",
                                                    kMaxChargeKw, "] kW (unset: no cap), got ", v.max_charge_kw()));
   }
-  return absl::OkStatus();
+  return CheckTripVehicleRanges(v);
 }
 
 void SetCoefficients(const PaperEnergyModel& m, routerpb::EnergyCoefficients* out) {
@@ -228,6 +244,10 @@ absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v, const PaperEnergyM
   if (v.has_initial_soc()) car.initial_soc = v.initial_soc();
   if (v.has_reserve_soc()) car.reserve_soc = v.reserve_soc();
   if (v.has_end_soc()) car.end_soc = v.end_soc();
+  if (v.has_min_arrival_soc()) car.min_arrival_soc = v.min_arrival_soc();
+  if (v.has_min_charger_arrival_soc()) car.min_charger_arrival_soc = v.min_charger_arrival_soc();
+  if (v.has_aux_power_kw()) car.aux_power_kw = v.aux_power_kw();
+  if (v.has_consumption_factor()) car.consumption_factor = v.consumption_factor();
   if (v.has_max_charge_kw()) car.max_charge_kw = v.max_charge_kw();
   switch (v.protocol()) {
     case routerpb::CHARGING_PROTOCOL_UNSPECIFIED:
@@ -319,13 +339,18 @@ absl::StatusOr<PlanRequest> ToPlanRequest(const routerpb::PlanChargingRouteReque
   absl::StatusOr<Strategy> strategy = ToStrategy(req.strategy());
   if (!strategy.ok()) return strategy.status();
   plan_req.strategy = *strategy;
+  if (absl::Status s = CheckTripRequestRanges(req); !s.ok()) return s;
+  plan_req.stop_overhead_s = req.stop_overhead_s();
+  plan_req.alternatives = req.alternatives();
   if (absl::Status s = ApplyStationFilter(req.station_filter(), net, &plan_req); !s.ok()) return s;
   return plan_req;
 }
 
 // The legs of `plan` into `resp`, each with its route's numbers and the requested geometry.
-absl::Status FillLegs(const RoutingData& data, const Plan& plan, const routerpb::GeometryOptions& geometry,
-                      double* length_m, double* energy_kwh, routerpb::PlanChargingRouteResponse* resp) {
+// `Out` is PlanChargingRouteResponse or AlternativePlan (the same legs, stops and totals).
+template <typename Out>
+absl::Status FillLegs(const RoutingData& data, const Plan& plan, const Vehicle& car,
+                      const routerpb::GeometryOptions& geometry, double* length_m, double* energy_kwh, Out* resp) {
   for (const PlanLeg& leg : plan.legs) {
     routerpb::Leg* out = resp->add_legs();
     if (absl::Status s = FillRoute(data, leg.from_node, leg.cost, leg.level, leg.steps, geometry, /*costs_only=*/false,
@@ -333,6 +358,7 @@ absl::Status FillLegs(const RoutingData& data, const Plan& plan, const routerpb:
         !s.ok()) {
       return s;
     }
+    if (car.HasConsumptionExtras()) AdjustNodeEnergies(car, out->mutable_route());
     out->set_departure_time(leg.departure_s);
     out->set_arrival_time(leg.arrival_s);
     out->set_soc_start(leg.soc_start);
@@ -343,15 +369,22 @@ absl::Status FillLegs(const RoutingData& data, const Plan& plan, const routerpb:
   return absl::OkStatus();
 }
 
-void FillStops(const RoadNetworkView& n, const Plan& plan, const Vehicle& car,
-               routerpb::PlanChargingRouteResponse* resp) {
-  for (const PlanStop& stop_at : plan.stops) {
+template <typename Out>
+void FillStops(const RoadNetworkView& n, const Plan& plan, const Vehicle& car, Out* resp) {
+  for (size_t i = 0; i < plan.stops.size(); ++i) {
+    const PlanStop& stop_at = plan.stops[i];
     routerpb::Stop* out = resp->add_stops();
     const uint32_t s = stop_at.station;
-    out->set_station(StationName(s));
-    SetLatLng(FromFixed(n.station_coord[s]), out->mutable_location());
-    out->set_max_power_kw(static_cast<double>(n.station_max_kw[s]));
-    out->set_charge_points(n.station_points[s]);
+    if (s != PlanStop::kNoStation) {
+      out->set_station(StationName(s));
+      SetLatLng(FromFixed(n.station_coord[s]), out->mutable_location());
+      out->set_max_power_kw(static_cast<double>(n.station_max_kw[s]));
+      out->set_charge_points(n.station_points[s]);
+    } else {  // a via on the road: where the leg before it ends
+      SetLatLng(FromFixed(n.node_coord[plan.legs[i].to_node]), out->mutable_location());
+    }
+    if (stop_at.via >= 0) out->set_via(static_cast<uint32_t>(stop_at.via));
+    out->set_dwell_s(stop_at.dwell_s);
     out->set_arrival_time(stop_at.arrival_s);
     out->set_expected_wait_s(stop_at.wait_s);
     out->set_soc_in(stop_at.soc_in);
@@ -359,14 +392,16 @@ void FillStops(const RoadNetworkView& n, const Plan& plan, const Vehicle& car,
     out->set_charge_s(stop_at.charge_s);
     out->set_energy_kwh(car.KwhOfSoc(stop_at.soc_out - stop_at.soc_in));
     out->set_departure_time(stop_at.departure_s);
+    out->set_overhead_s(stop_at.overhead_s);
   }
 }
 
 // Legs, stops and totals of an ok plan (not the stats).
+template <typename Out>
 absl::Status FillPlan(const RoutingData& data, const Plan& plan, const Vehicle& car,
-                      const routerpb::GeometryOptions& geometry, routerpb::PlanChargingRouteResponse* resp) {
+                      const routerpb::GeometryOptions& geometry, Out* resp) {
   double length_m = 0, energy_kwh = 0;
-  if (absl::Status s = FillLegs(data, plan, geometry, &length_m, &energy_kwh, resp); !s.ok()) return s;
+  if (absl::Status s = FillLegs(data, plan, car, geometry, &length_m, &energy_kwh, resp); !s.ok()) return s;
   FillStops(data.network, plan, car, resp);
   routerpb::PlanTotals* totals = resp->mutable_totals();
   totals->set_driving_s(plan.driving_s);
@@ -376,6 +411,8 @@ absl::Status FillPlan(const RoutingData& data, const Plan& plan, const Vehicle& 
   totals->set_length_m(length_m);
   totals->set_energy_kwh(energy_kwh);
   totals->set_arrival_time(plan.arrival_s);
+  totals->set_overhead_s(plan.overhead_s);
+  totals->set_dwell_s(plan.dwell_s);
   return absl::OkStatus();
 }
 
@@ -667,6 +704,7 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
   if (!to.ok()) return fail(to.status());
   absl::StatusOr<PlanRequest> plan_req = ToPlanRequest(*req, net, energy_, *from, *to);
   if (!plan_req.ok()) return fail(plan_req.status());
+  if (absl::Status s = ResolveVias(net, snapper_, *req, *snap_m, &*plan_req, resp); !s.ok()) return fail(s);
   std::shared_ptr<csdb::v1::Csdb::Stub> stub;
   CsdbOracle::Options oracle_options;
   bool fallback_now = false;
@@ -721,6 +759,12 @@ void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingR
     return stop(absl::FailedPreconditionError(absl::StrCat("unreachable: ", plan->reason)));
   }
   if (absl::Status s = FillPlan(data_, *plan, plan_req.vehicle, req.geometry(), resp); !s.ok()) return stop(s);
+  for (const Plan& alternative : plan->alternatives) {
+    if (absl::Status s = FillPlan(data_, alternative, plan_req.vehicle, req.geometry(), resp->add_alternatives());
+        !s.ok()) {
+      return stop(s);
+    }
+  }
   FillStats(plan->stats, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
             oracle ? oracle->calls() : 0, resp->mutable_stats());
   call->Finish(grpc::Status::OK);

@@ -70,6 +70,16 @@ absl::Status ValidateVehicle(const Vehicle& v) {
     return Bad(v, "reserve_soc", v.reserve_soc,
                absl::StrFormat("below end_soc %g (no charge could ever leave a margin)", v.end_soc));
   }
+  if (!InUnitInterval(v.min_arrival_soc)) return Bad(v, "min_arrival_soc", v.min_arrival_soc, "in [0, 1]");
+  if (!InUnitInterval(v.min_charger_arrival_soc)) {
+    return Bad(v, "min_charger_arrival_soc", v.min_charger_arrival_soc, "in [0, 1]");
+  }
+  if (!std::isfinite(v.aux_power_kw) || v.aux_power_kw < 0) {
+    return Bad(v, "aux_power_kw", v.aux_power_kw, "a finite number >= 0 (kW)");
+  }
+  if (!std::isfinite(v.consumption_factor) || v.consumption_factor <= 0) {
+    return Bad(v, "consumption_factor", v.consumption_factor, "a finite number > 0");
+  }
   const PaperEnergyModel::Coefficients& c = v.energy_model.coefficients();
   if (!std::isfinite(c.constant_kwh_per_km) || c.constant_kwh_per_km < 0) {
     return Bad(v, "energy constant_kwh_per_km", c.constant_kwh_per_km, "a finite number >= 0");
@@ -81,6 +91,22 @@ absl::Status ValidateVehicle(const Vehicle& v) {
     return Bad(v, "energy speed_numerator", c.speed_numerator, "a finite number >= 0");
   }
   return absl::OkStatus();
+}
+
+uint64_t Vehicle::AdjustedEnergyMwh(uint64_t energy_mwh, uint64_t time_ms) const {
+  // 1 kW for 1 ms is 1 J, and 1 mWh is 3.6 J.
+  const double mwh =
+      consumption_factor * static_cast<double>(energy_mwh) + aux_power_kw * static_cast<double>(time_ms) / 3.6;
+  // Beyond 2^62 mWh nothing fits any battery; saturate rather than overflow.
+  if (!(mwh < 0x1p62)) return uint64_t{1} << 62;
+  return static_cast<uint64_t>(std::llround(mwh));
+}
+
+uint64_t Vehicle::RawBudgetMwh(uint64_t budget_mwh) const {
+  // factor * E rounds to at most budget only if factor * E < budget + 0.5.
+  const double raw = (static_cast<double>(budget_mwh) + 0.5) / consumption_factor;
+  if (!(raw < 0x1p62)) return uint64_t{1} << 62;
+  return static_cast<uint64_t>(std::ceil(raw));
 }
 
 const std::vector<VehiclePreset>& VehiclePresets() { return Catalogue(); }

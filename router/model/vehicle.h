@@ -1,6 +1,8 @@
 #ifndef EVROUTE_ROUTER_MODEL_VEHICLE_H_
 #define EVROUTE_ROUTER_MODEL_VEHICLE_H_
 
+#include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -43,8 +45,17 @@ struct Vehicle {
   double initial_soc = 1.0;
   // Minimum SOC on arrival anywhere (station or destination): a reserve the planner keeps.
   double reserve_soc = 0.0;
-  // Charging stops here; see kPaperEndSoc.
+  // Charging stops here; see kPaperEndSoc. Also the most any stop may charge to.
   double end_soc = kPaperEndSoc;
+  // Minimum SOC on arrival at the destination and at a charging station, on top of reserve_soc
+  // (the larger of the two holds). 0: only the reserve, as before.
+  double min_arrival_soc = 0.0;
+  double min_charger_arrival_soc = 0.0;
+  // Consumption extras on top of B(v) (docs/models.md "Consumption extras"): a route with B(v)
+  // energy E and driving time T uses consumption_factor * E + aux_power_kw * T. The defaults
+  // (1, 0 kW) are the paper's model exactly.
+  double aux_power_kw = 0.0;
+  double consumption_factor = 1.0;
 
   const EnergyModel& energy() const { return energy_model; }
   // Energy <-> SOC for this battery (no charging or driving losses beyond the models).
@@ -52,12 +63,26 @@ struct Vehicle {
   double KwhOfSoc(double soc) const { return soc * battery_kwh; }
   // Energy available for driving from `soc` down to the reserve (0 when already below it).
   double UsableKwh(double soc) const { return soc > reserve_soc ? (soc - reserve_soc) * battery_kwh : 0.0; }
+  // The least SOC the car may arrive with at a station (true) or the destination (false).
+  double ArrivalFloorSoc(bool at_station) const {
+    return std::max(reserve_soc, at_station ? min_charger_arrival_soc : min_arrival_soc);
+  }
+  // True when aux_power_kw or consumption_factor change B(v)'s energies.
+  bool HasConsumptionExtras() const { return aux_power_kw != 0.0 || consumption_factor != 1.0; }
+  // A route's energy in mWh with the extras: consumption_factor * energy + aux_power_kw * time,
+  // rounded to the nearest mWh (1 kW for 1 ms is 1/3.6 mWh). Monotone in both arguments.
+  uint64_t AdjustedEnergyMwh(uint64_t energy_mwh, uint64_t time_ms) const;
+  // The largest B(v) energy a route can have and still fit `budget_mwh` with the extras: a
+  // conservative bound (the aux term counted as 0), so that a B(v) search within it misses none.
+  uint64_t RawBudgetMwh(uint64_t budget_mwh) const;
 };
 
 // Ok, or InvalidArgument naming the field and the bad value: battery_kwh not finite or <= 0;
 // max_charge_kw NaN or <= 0; initial_soc or reserve_soc outside [0, 1] or NaN; reserve_soc >= 1
-// or >= end_soc; end_soc not in (0, 1) (SOC 1 is never reached in the CV phase); an energy
-// coefficient NaN, infinite or negative, or drag_divisor <= 0.
+// or >= end_soc; end_soc not in (0, 1) (SOC 1 is never reached in the CV phase); min_arrival_soc
+// or min_charger_arrival_soc outside [0, 1] or NaN; aux_power_kw not finite or < 0;
+// consumption_factor not finite or <= 0; an energy coefficient NaN, infinite or negative, or
+// drag_divisor <= 0.
 absl::Status ValidateVehicle(const Vehicle& vehicle);
 
 // The built-in catalogue. Each preset uses the paper's B(v) (fitted to a Renault ZOE and a Tesla

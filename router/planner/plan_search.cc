@@ -35,6 +35,7 @@ Planner::PlanSearch::PlanSearch(Planner& planner, const PlanRequest& request, co
       station_count_(planner.data_.network.station_count()),
       origin_node_(request.origin_station.has_value() ? planner.station_nodes_[*request.origin_station]
                                                       : request.origin),
+      extras_(request.vehicle.HasConsumptionExtras()),
       open_(planner.open_),
       curves_(planner.curves_),
       least_energy_(planner.least_energy_),
@@ -137,8 +138,10 @@ void Planner::PlanSearch::ComputeHeuristic() {
 
 // Direct drive when the battery suffices: true with the plan made, false to search.
 absl::StatusOr<bool> Planner::PlanSearch::TryDirectDrive(Plan* plan) {
-  std::vector<ParetoRoute> direct =
-      EdgeRoutes(origin(), destination(), BudgetMwh(car_.UsableKwh(car_.initial_soc)), false);
+  // Down to the destination's floor (the reserve unless min_arrival_soc is above it).
+  const double floor = car_.ArrivalFloorSoc(false);
+  const double usable = car_.initial_soc > floor ? (car_.initial_soc - floor) * cap_ : 0.0;
+  std::vector<ParetoRoute> direct = EdgeRoutes(origin(), destination(), BudgetMwh(usable), false);
   if (!interrupted_.ok()) return interrupted_;
   if (direct.empty()) return false;
   labels_.resize(station_count_ + 2);
@@ -249,7 +252,11 @@ void Planner::PlanSearch::LeastCosts(const Expansion& e, uint64_t* dest_energy, 
   // Every branch below writes all of least_energy_; least_time_ is read only in lazy mode.
   least_energy_.resize(station_count_);
   least_time_.resize(station_count_);
-  if (planner_.distances_ == nullptr) return LeastCostsBySearch(e, dest_energy, dest_time);
+  if (planner_.distances_ == nullptr) {
+    LeastCostsBySearch(e, dest_energy, dest_time);
+    if (extras_) AdjustLeastCosts(dest_energy, dest_time);
+    return;
+  }
   if (e.at_station) {
     const StationDistances& d = *planner_.distances_;
     for (uint32_t w = 0; w < station_count_; ++w) {
@@ -264,7 +271,17 @@ void Planner::PlanSearch::LeastCosts(const Expansion& e, uint64_t* dest_energy, 
     *dest_energy = origin_energy_[station_count_];
     *dest_time = origin_time_[station_count_];
   }
+  if (extras_) AdjustLeastCosts(dest_energy, dest_time);
   if (*dest_energy > e.budget) *dest_energy = kInfDistance;
+}
+
+// With consumption extras: least energy f E_min + a T_min, a lower bound of every route's, since
+// the adjusted energy grows with both. Without lazy evaluation no times are known: T_min = 0.
+void Planner::PlanSearch::AdjustLeastCosts(uint64_t* dest_energy, uint64_t* dest_time) {
+  for (uint32_t w = 0; w < station_count_; ++w) {
+    least_energy_[w] = AdjustedBound(least_energy_[w], request_.lazy ? least_time_[w] : 0);
+  }
+  *dest_energy = AdjustedBound(*dest_energy, *dest_time == kInfDistance ? 0 : *dest_time);
 }
 
 // Targets in range: the destination and every unsettled station whose least energy fits. One
@@ -273,7 +290,7 @@ void Planner::PlanSearch::LeastCosts(const Expansion& e, uint64_t* dest_energy, 
 void Planner::PlanSearch::LeastCostsBySearch(const Expansion& e, uint64_t* dest_energy, uint64_t* dest_time) {
   const std::vector<uint64_t>& dist = planner_.dist_;
   const std::vector<uint32_t>& station_nodes = planner_.station_nodes_;
-  planner_.Search(e.from_node, true, e.budget, no_targets_, 1);
+  planner_.Search(e.from_node, true, extras_ ? car_.RawBudgetMwh(e.budget) : e.budget, no_targets_, 1);
   uint32_t in_range = 0;
   for (uint32_t w = 0; w < station_count_; ++w) {
     least_energy_[w] = dist[station_nodes[w]];
@@ -341,6 +358,7 @@ Planner::PlanSearch::Expansion Planner::PlanSearch::ExpansionOf(uint32_t u) cons
   e.max_soc = e.at_station ? std::max(lu.soc_in, car_.end_soc) : lu.soc_in;
   e.budget = BudgetMwh(car_.UsableKwh(e.max_soc));
   e.ready_s = lu.arrival_s + lu.wait_s;
+  if (e.at_station) e.ready_s += request_.stop_overhead_s;  // plugging in, paying
   e.from_node = e.at_station ? planner_.station_nodes_[u] : origin_node_;
   return e;
 }
@@ -348,7 +366,7 @@ Planner::PlanSearch::Expansion Planner::PlanSearch::ExpansionOf(uint32_t u) cons
 // What to charge to at e.u before driving a route that uses `used` of the battery to w, by the
 // strategy; NaN when the route does not fit.
 double Planner::PlanSearch::ChargeTarget(const Expansion& e, uint32_t w, double used) const {
-  const double need = car_.reserve_soc + used + kSocSlack;
+  const double need = car_.ArrivalFloorSoc(w < station_count_) + used + kSocSlack;
   double target = std::max(e.soc_in, need);
   if (target > e.max_soc + kSocSlack) return std::numeric_limits<double>::quiet_NaN();
   if (!e.at_station) return std::min(target, e.max_soc);  // no charging here; the slack stays
@@ -479,13 +497,27 @@ std::string Planner::PlanSearch::UnreachableReason() {
   if (reached_stations_ == 0) {
     return absl::StrFormat(
         "no charging station within range of the origin: %.1f kWh usable at departure, and the destination needs "
-        "at least %.1f kWh",
-        car_.UsableKwh(car_.initial_soc), Kwh(least));
+        "at least %.1f kWh%s",
+        car_.UsableKwh(car_.initial_soc), Kwh(least), TargetsNote());
   }
   return absl::StrFormat(
       "no sequence of charging stops reaches the destination: %u stations reachable, but a %.1f kWh battery "
-      "(%.1f kWh usable from a full charge) cannot bridge the remaining gaps",
-      reached_stations_, cap_, car_.UsableKwh(max_soc_anywhere_));
+      "(%.1f kWh usable from a full charge) cannot bridge the remaining gaps%s",
+      reached_stations_, cap_, car_.UsableKwh(max_soc_anywhere_), TargetsNote());
+}
+
+// The SOC targets beyond the reserve, for an unreachable plan's reason.
+std::string Planner::PlanSearch::TargetsNote() const {
+  std::string note;
+  if (car_.min_arrival_soc > car_.reserve_soc) {
+    absl::StrAppendFormat(&note, " min_arrival_soc %g at the destination", car_.min_arrival_soc);
+  }
+  if (car_.min_charger_arrival_soc > car_.reserve_soc) {
+    absl::StrAppendFormat(&note, "%s min_charger_arrival_soc %g at stations", note.empty() ? "" : " and",
+                          car_.min_charger_arrival_soc);
+  }
+  if (note.empty()) return note;
+  return absl::StrFormat(" under the SOC targets%s (stops charge to end_soc %g at most)", note, car_.end_soc);
 }
 
 std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t to, uint64_t budget_mwh,
@@ -494,6 +526,10 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
   ParetoRouter& router = planner_.router_;
   const std::vector<StationTreesView>& trees = planner_.data_.trees;
   std::vector<ParetoRoute> routes;
+  // With consumption extras, every route fitting the budget has a B(v) energy within raw_budget:
+  // the B(v) sets up to it, adjusted, are the exact sets of the vehicle's energy.
+  const uint64_t adjusted_budget = budget_mwh;
+  if (extras_) budget_mwh = car_.RawBudgetMwh(budget_mwh);
   // Station pairs or trees answer station -> station within their budget; the ends' legs need
   // the trees.
   const bool station_sets = router.station_sets_budget() > 0 && router.station_sets_budget() >= budget_mwh;
@@ -516,7 +552,24 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   }
   std::erase_if(routes, [&](const ParetoRoute& r) { return r.cost.energy_mwh > budget_mwh; });
+  if (extras_) AdjustRoutes(routes, adjusted_budget);
   return routes;
+}
+
+void Planner::PlanSearch::AdjustRoutes(std::vector<ParetoRoute>& routes, uint64_t budget_mwh) const {
+  for (ParetoRoute& r : routes) r.cost.energy_mwh = car_.AdjustedEnergyMwh(r.cost.energy_mwh, r.cost.time_ms);
+  // Sorted by time; a route stays if it uses less than every faster one.
+  uint64_t least = kInfDistance;
+  std::erase_if(routes, [&](const ParetoRoute& r) {
+    if (r.cost.energy_mwh > budget_mwh || r.cost.energy_mwh >= least) return true;
+    least = r.cost.energy_mwh;
+    return false;
+  });
+}
+
+uint64_t Planner::PlanSearch::AdjustedBound(uint64_t energy_mwh, uint64_t time_ms) const {
+  if (energy_mwh == kInfDistance || time_ms == kInfDistance) return kInfDistance;
+  return car_.AdjustedEnergyMwh(energy_mwh, time_ms);
 }
 
 // The origin's or destination's trees for at least `budget_mwh`; false (interrupted_ set) when
@@ -567,8 +620,10 @@ void Planner::PlanSearch::AddStopAndLeg(uint32_t from, uint32_t to, Plan* plan) 
     stop.soc_in = lf.soc_in;
     stop.soc_out = lt.parent_soc_out;
     stop.charge_s = lt.parent_charge_s;
-    stop.departure_s = stop.arrival_s + stop.wait_s + stop.charge_s;
+    stop.overhead_s = request_.stop_overhead_s;
+    stop.departure_s = stop.arrival_s + stop.wait_s + stop.overhead_s + stop.charge_s;
     plan->waiting_s += stop.wait_s;
+    plan->overhead_s += stop.overhead_s;
     plan->charging_s += stop.charge_s;
     plan->stops.push_back(stop);
   }

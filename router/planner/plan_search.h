@@ -80,11 +80,13 @@ class Planner::PlanSearch {
   absl::Status EvaluateEstimates(const PlannerOpenList::Entry& top);
   absl::Status Expand(uint32_t u);
   std::string UnreachableReason();
+  std::string TargetsNote() const;
 
   // Expanding u: the least energy and time to every station and the destination, then one
   // estimate or exact evaluation per edge in range.
   void LeastCosts(const Expansion& e, uint64_t* dest_energy, uint64_t* dest_time);
   void LeastCostsBySearch(const Expansion& e, uint64_t* dest_energy, uint64_t* dest_time);
+  void AdjustLeastCosts(uint64_t* dest_energy, uint64_t* dest_time);
   void AddEdges(const Expansion& e, uint64_t dest_energy, uint64_t dest_time);
   void EvaluateExactly(const Expansion& e, uint32_t w);
 
@@ -97,7 +99,13 @@ class Planner::PlanSearch {
   void Flush();
 
   // Pareto routes of the edge from -> to within `budget_mwh`; on an interrupt, interrupted_ is set.
+  // Energies are the vehicle's (with its consumption extras, if any).
   std::vector<ParetoRoute> EdgeRoutes(uint32_t from, uint32_t to, uint64_t budget_mwh, bool with_paths);
+  // The consumption extras on B(v) routes: each route's energy adjusted, those beyond the budget
+  // or now dominated dropped (a Pareto set of (T, E) holds every Pareto route of (T, f E + a T)).
+  void AdjustRoutes(std::vector<ParetoRoute>& routes, uint64_t budget_mwh) const;
+  // The same on a lower bound of energy and time (kInfDistance stays).
+  uint64_t AdjustedBound(uint64_t energy_mwh, uint64_t time_ms) const;
   bool MakeTrees(std::vector<SearchTree>& trees, std::optional<uint64_t>& made_budget, bool forward, uint32_t node,
                  uint64_t budget_mwh);
 
@@ -114,6 +122,7 @@ class Planner::PlanSearch {
   const uint32_t node_count_;
   const uint32_t station_count_;
   const uint32_t origin_node_;
+  const bool extras_;  // the vehicle's consumption extras change B(v)'s energies
   PlanStats stats_;
   absl::Status interrupted_;
 

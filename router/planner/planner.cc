@@ -123,10 +123,18 @@ absl::StatusOr<Plan> Planner::PlanTrip(const PlanRequest& request, const Waiting
     return absl::InvalidArgumentError(absl::StrCat("plan: station_excluded has ", request.station_excluded.size(),
                                                    " flags for ", station_count, " stations"));
   }
+  if (!std::isfinite(request.stop_overhead_s) || request.stop_overhead_s < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("plan: stop_overhead_s must be a finite number >= 0 (seconds), got ", request.stop_overhead_s));
+  }
   absl::StatusOr<ChargingModel> model = ChargingModel::Create(request.vehicle);
   if (!model.ok()) return model.status();
   router_.set_interrupt(request.interrupt);
-  return PlanSearch(*this, request, oracle, *model).Run();
+  absl::StatusOr<Plan> plan =
+      request.vias.empty() ? PlanSearch(*this, request, oracle, *model).Run() : PlanWithVias(request, oracle);
+  if (!plan.ok() || request.alternatives == 0 || plan->status != PlanStatus::kOk) return plan;
+  if (absl::Status s = AddAlternatives(request, oracle, &*plan); !s.ok()) return s;
+  return plan;
 }
 
 }  // namespace evr

@@ -58,6 +58,14 @@ enum class Strategy {
 // "adaptive", "min-charge", "charge-80", "full-charge", "fastest", "economic".
 const char* StrategyName(Strategy strategy);
 
+// An intermediate waypoint of a trip (issue #18 item 1): visited in order, with a dwell there.
+struct Via {
+  uint32_t node = 0;  // network node; for a station, ignored (the station's node is used)
+  // The via is this station: the plan may charge there, after the dwell.
+  std::optional<uint32_t> station;
+  double dwell_s = 0;  // seconds spent there before driving on; finite, >= 0
+};
+
 struct PlanRequest {
   uint32_t origin = 0;       // network node
   uint32_t destination = 0;  // network node
@@ -80,6 +88,13 @@ struct PlanRequest {
   // Stations the plan must not use (e.g. below a minimum power); empty: all may be used, else one
   // flag per station.
   std::vector<bool> station_excluded;
+  // Seconds added to every charging stop (plugging in, payment), after the wait and before the
+  // charge. Finite and >= 0; 0 (default): none.
+  double stop_overhead_s = 0;
+  // Intermediate waypoints, visited in this order (docs/planner.md "Vias"); empty: none.
+  std::vector<Via> vias;
+  // Up to this many further plans whose charging stations differ (Plan::alternatives); 0: none.
+  uint32_t alternatives = 0;
   // Polled during the search; when it reports a stop, PlanTrip returns its status.
   const Interrupt* interrupt = nullptr;
 };
@@ -98,13 +113,17 @@ struct PlanLeg {
 };
 
 struct PlanStop {
-  uint32_t station = 0;
+  static constexpr uint32_t kNoStation = ~uint32_t{0};
+  uint32_t station = 0;  // kNoStation: a via that is not a station
   double arrival_s = 0;
   double wait_s = 0;  // expected, from the oracle
   double soc_in = 0;
   double soc_out = 0;
   double charge_s = 0;
-  double departure_s = 0;  // arrival + wait + charge
+  double overhead_s = 0;   // PlanRequest::stop_overhead_s when it charges
+  double dwell_s = 0;      // at a via: its dwell, before any wait and charge
+  int32_t via = -1;        // the index into PlanRequest::vias this stop is; -1: a charging stop
+  double departure_s = 0;  // arrival + dwell + wait + overhead + charge
 };
 
 struct PlanStats {
@@ -128,9 +147,14 @@ struct Plan {
   double driving_s = 0;
   double waiting_s = 0;
   double charging_s = 0;
-  double total_s = 0;  // arrival - departure
+  double overhead_s = 0;  // the stops' PlanRequest::stop_overhead_s
+  double dwell_s = 0;     // the vias' dwells
+  double total_s = 0;     // arrival - departure
   double arrival_s = 0;
   PlanStats stats;
+  // With PlanRequest::alternatives: further ok plans, sorted by total_s, no two of them (nor one
+  // and this plan) charging at the same set of stations (docs/planner.md "Alternatives").
+  std::vector<Plan> alternatives;
 };
 
 // The charging-route planner (paper section "Adaptive Charging and Routing Strategy"). One object
@@ -149,6 +173,13 @@ class Planner {
  private:
   // One PlanTrip's search state and steps (router/planner/plan_search.h).
   class PlanSearch;
+
+  // A trip with vias: one plan per part, chained (router/planner/plan_vias.cc).
+  absl::StatusOr<Plan> PlanWithVias(const PlanRequest& request, const WaitingOracle& oracle);
+  absl::Status CheckVias(const PlanRequest& request) const;
+  // Fills best->alternatives by planning again with stations of earlier plans excluded
+  // (router/planner/plan_alternatives.cc).
+  absl::Status AddAlternatives(const PlanRequest& request, const WaitingOracle& oracle, Plan* best);
 
   // Least time or least energy (over all alternatives, so a lower bound for every level) from
   // `source` to every node, by Dijkstra. Stops once the distance exceeds `bound` or once

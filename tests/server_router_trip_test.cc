@@ -154,6 +154,7 @@ TEST_CASE("Trip options: vias are visited in order and shown as stops", "[router
   berlin->mutable_point()->mutable_location()->set_lat(52.52);
   berlin->mutable_point()->mutable_location()->set_lng(13.40);
   berlin->set_dwell_s(1800);
+  req.set_max_snap_distance_m(30'000);  // the skeleton has no road within the default 5 km of Berlin's centre
   pb::PlanChargingRouteResponse resp;
   const grpc::Status s = Plan(r, req, &resp);
   INFO(s.error_message());

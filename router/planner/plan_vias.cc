@@ -2,7 +2,9 @@
 // destination) are planned one after the other and chained into one plan.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "router/planner/planner.h"
@@ -80,7 +82,8 @@ absl::Status Planner::CheckVias(const PlanRequest& request) const {
 
 // Each part is planned on its own, from the time and SOC the previous one arrives with (plus the
 // via's dwell), so the trip is the chain of the parts' plans: a part does not know the next one
-// and may arrive at a via with little charge left (then the next part charges early). A via that
+// and may arrive at a via with little charge left (then the next part charges early, and if it
+// cannot, the previous part is planned again to arrive with more; see kRaisedFloors). A via that
 // is a station starts its part there as PlanRequest::origin_station, so the part may charge
 // there first. Arriving at a via station counts as arriving at a charger
 // (min_charger_arrival_soc); min_arrival_soc holds at the destination only.
@@ -94,24 +97,44 @@ absl::StatusOr<Plan> Planner::PlanWithVias(const PlanRequest& request, const Wai
   part_req.alternatives = 0;  // of the whole trip, not of a part
   double arrival_s = request.departure_s, soc = request.vehicle.initial_soc;
   const size_t n = request.vias.size();
-  for (size_t k = 0; k <= n; ++k) {
-    if (k > 0) {
-      const Via& from = request.vias[k - 1];
-      part_req.origin = node_of(from);
-      part_req.origin_station = from.station;
-      part_req.departure_s = arrival_s + from.dwell_s;
-    }
+  // A part that cannot go on from where the previous one arrived makes that one plan again to
+  // arrive with more: its min_arrival_soc raised to these, one step per failure, at most three
+  // steps per part (so at most 3 (n + 1) re-plans).
+  constexpr double kRaisedFloors[] = {0.25, 0.5, 0.75};
+  struct Snapshot {
+    Plan trip;
+    double arrival_s, soc;
+  };
+  std::vector<Snapshot> before(n + 1);
+  std::vector<size_t> raised(n + 1, 0);
+  for (size_t k = 0; k <= n;) {
+    before[k] = {trip, arrival_s, soc};
+    part_req.origin = k == 0 ? request.origin : node_of(request.vias[k - 1]);
+    part_req.origin_station = k == 0 ? request.origin_station : request.vias[k - 1].station;
+    part_req.departure_s = k == 0 ? request.departure_s : arrival_s + request.vias[k - 1].dwell_s;
     // Rounding must not push a carried SOC out of [0, 1], which the vehicle's check refuses.
     part_req.vehicle.initial_soc = std::clamp(soc, 0.0, 1.0);
     const bool last = k == n;
     part_req.destination = last ? request.destination : node_of(request.vias[k]);
-    part_req.vehicle.min_arrival_soc = last                                  ? request.vehicle.min_arrival_soc
-                                       : request.vias[k].station.has_value() ? request.vehicle.min_charger_arrival_soc
-                                                                             : 0.0;
+    double floor = last                                  ? request.vehicle.min_arrival_soc
+                   : request.vias[k].station.has_value() ? request.vehicle.min_charger_arrival_soc
+                                                         : 0.0;
+    if (raised[k] > 0) floor = std::max(floor, kRaisedFloors[raised[k] - 1]);
+    part_req.vehicle.min_arrival_soc = floor;
     absl::StatusOr<Plan> part = PlanTrip(part_req, oracle);
     if (!part.ok()) return part.status();
     AddStats(part->stats, &trip.stats);
     if (part->status != PlanStatus::kOk) {
+      if (k > 0 && raised[k - 1] < std::size(kRaisedFloors)) {
+        ++raised[k - 1];
+        const PlanStats stats = trip.stats;
+        trip = before[k - 1].trip;
+        trip.stats = stats;
+        arrival_s = before[k - 1].arrival_s;
+        soc = before[k - 1].soc;
+        --k;
+        continue;
+      }
       Plan failed;
       failed.stats = trip.stats;
       failed.reason = absl::StrCat(k == 0 ? "origin" : absl::StrCat("via ", k - 1), " -> ",
@@ -131,6 +154,7 @@ absl::StatusOr<Plan> Planner::PlanWithVias(const PlanRequest& request, const Wai
     trip.overhead_s += part->overhead_s;
     arrival_s = part->legs.empty() ? part_req.departure_s : part->arrival_s;
     if (!part->legs.empty()) soc = part->legs.back().soc_end;
+    ++k;
   }
   trip.arrival_s = arrival_s;
   trip.total_s = arrival_s - request.departure_s;

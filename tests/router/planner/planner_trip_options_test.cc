@@ -348,8 +348,10 @@ TEST_CASE("Trip options: a via costs what the two sub-trips cost", "[planner][tr
       if (!first->legs.empty()) second_req.vehicle.initial_soc = std::max(0.0, first->legs.back().soc_end);
       const absl::StatusOr<Plan> second = planner.PlanTrip(second_req, ZeroOracle());
       REQUIRE(second.ok());
-      REQUIRE(trip->status == second->status);
+      // Unreachable from where the first arrives: the planner may plan the first part again to
+      // arrive with more, so the trip is no longer the plain chain.
       if (second->status != PlanStatus::kOk) continue;
+      REQUIRE(trip->status == PlanStatus::kOk);
       CheckChained(*trip, *first, *second, via);
       ++chained;
       with_stops += trip->stops.size() > 1;

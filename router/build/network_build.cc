@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
@@ -100,14 +101,23 @@ RoadNetwork Finalize(const internal::WorkGraph& g, const std::vector<StationInpu
 
 }  // namespace
 
-TimeMs ArcTimeMs(double length_m, double speed_kmh) {
-  const double ms = length_m * 3600.0 / speed_kmh;
-  return static_cast<TimeMs>(std::max(1.0, std::round(ms)));
+namespace {
+
+// At least 1, at most the type's largest value: an arc of thousands of km at walking pace (49
+// days) does not fit 32 bits, and converting a double beyond the range is undefined (found by
+// fuzz_graphml_import). NaN counts as the largest.
+template <typename T>
+T Saturated(double x) {
+  constexpr double kMax = static_cast<double>(std::numeric_limits<T>::max());
+  return static_cast<T>(x >= 1.0 ? std::min(std::round(x), kMax) : x < 1.0 ? 1.0 : kMax);
 }
 
+}  // namespace
+
+TimeMs ArcTimeMs(double length_m, double speed_kmh) { return Saturated<TimeMs>(length_m * 3600.0 / speed_kmh); }
+
 EnergyMwh ArcEnergyMwh(double length_m, double speed_kmh, const EnergyModel& energy) {
-  const double mwh = length_m / 1000.0 * energy.KwhPerKm(speed_kmh) * 1e6;
-  return static_cast<EnergyMwh>(std::max(1.0, std::round(mwh)));
+  return Saturated<EnergyMwh>(length_m / 1000.0 * energy.KwhPerKm(speed_kmh) * 1e6);
 }
 
 absl::StatusOr<RoadNetwork> BuildNetwork(const RoadInput& input, const std::vector<StationInput>& stations,

@@ -40,7 +40,8 @@ absl::StatusOr<RoadNetwork> BuildNetwork(const RoadInput& input, const std::vect
                                          const NetworkBuildOptions& options, NetworkBuildStats* stats,
                                          const ProgressCallback& progress = {});
 
-// Weights of one arc at one speed (>= 1 each, so that no arc is free).
+// Weights of one arc at one speed (>= 1 each, so that no arc is free; beyond 32 bits, or NaN, the
+// largest value).
 TimeMs ArcTimeMs(double length_m, double speed_kmh);
 EnergyMwh ArcEnergyMwh(double length_m, double speed_kmh, const EnergyModel& energy);
 

@@ -349,7 +349,9 @@ class GraphMlReader {
     const bool in_km = !v[Slot(Attr::kLength)] && v[Slot(Attr::kDistance)];
     if (const std::optional<std::string>& text = v[Slot(in_km ? Attr::kDistance : Attr::kLength)]; text) {
       const std::optional<double> value = ParseFinite(*text);
-      if (value && *value >= 0) {
+      // Half the Earth's circumference: no road edge is longer.
+      constexpr double kMaxEdgeM = 20'000'000;
+      if (value && *value >= 0 && (in_km ? *value * 1000 : *value) <= kMaxEdgeM) {
         length_m = in_km ? *value * 1000 : *value;
       } else {
         Issue(e, absl::StrCat("unusable ", in_km ? "distance" : "length", " '", *text,

@@ -1,6 +1,7 @@
 #include "router/build/network_build.h"
 
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <random>
 
@@ -293,6 +294,24 @@ TEST_CASE("Network: bad input is rejected with a reason", "[network]") {
   absl::StatusOr<RoadNetwork> nan_speed = BuildNetwork(f.input, {}, f.profile, energy, {}, nullptr);
   REQUIRE_FALSE(nan_speed.ok());
   CHECK(std::string(nan_speed.status().message()).find("speed") != std::string::npos);
+}
+
+// A 12-million-km GraphML edge made the double -> uint32 conversion undefined (fuzz_graphml_import):
+// weights now saturate, and ordinary ones round as before.
+TEST_CASE("Network: arc weights saturate beyond 32 bits and never reach 0", "[network]") {
+  PaperEnergyModel energy;
+  constexpr uint32_t kMax = std::numeric_limits<uint32_t>::max();
+  CHECK(ArcTimeMs(1.2e13, 50) == kMax);
+  CHECK(ArcEnergyMwh(1.2e13, 50, energy) == kMax);
+  CHECK(ArcTimeMs(std::nan(""), 50) == kMax);
+  CHECK(ArcTimeMs(0, 50) == 1);
+  CHECK(ArcTimeMs(0.001, 50) == 1);       // 0.07 ms
+  CHECK(ArcTimeMs(0.1, 50) == 7);         // 7.2 ms
+  CHECK(ArcTimeMs(1000, 36) == 100'000);  // 1 km at 36 km/h: 100 s
+  CHECK(ArcTimeMs(1000.0049, 36) == 100'000);
+  CHECK(ArcTimeMs(1000.0051, 36) == 100'001);
+  const double kwh_per_km = energy.KwhPerKm(50);
+  CHECK(ArcEnergyMwh(1000, 50, energy) == static_cast<uint32_t>(std::round(kwh_per_km * 1e6)));
 }
 
 }  // namespace

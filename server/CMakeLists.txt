@@ -4,7 +4,7 @@ find_package(gRPC CONFIG REQUIRED)
 # What the two server mains share: their common flags, the port file and the SIGTERM drain.
 add_library(evr_server_main STATIC server_main.cc)
 target_include_directories(evr_server_main PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(evr_server_main PUBLIC evr_flags PRIVATE spdlog::spdlog fmt::fmt absl::strings Threads::Threads)
+target_link_libraries(evr_server_main PUBLIC evr_flags absl::status absl::statusor PRIVATE spdlog::spdlog fmt::fmt absl::strings Threads::Threads)
 evr_set_warnings(evr_server_main)
 
 # The limits both services put on their input and the helpers that check them (input_limits.h).
@@ -33,7 +33,7 @@ if(TARGET evr_csdb)
   add_library(evr_csdb_service STATIC csdb_service.cc csdb_server.cc csdb_stations.cc)
   target_include_directories(evr_csdb_service PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(evr_csdb_service PUBLIC evr_csdb evr_proto evr_storage evr_import evr_server_limits
-                        evr_server_metrics gRPC::grpc++ gRPC::grpc++_reflection)
+                        evr_server_metrics evr_server_main gRPC::grpc++ gRPC::grpc++_reflection)
   evr_set_warnings(evr_csdb_service)
 
   add_library(evr_csdb_http STATIC csdb_http.cc)

@@ -1,8 +1,6 @@
 #include "server/csdb_server.h"
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -11,19 +9,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "server/grpc_metrics.h"
+#include "server/server_main.h"
 
 namespace evr::server {
 namespace {
 
 constexpr char kServiceName[] = "evr.csdb.v1.Csdb";
-
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read '", path, "'"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // gRPC only logs why it rejects PEM data and then fails to listen, which would read as an address
 // problem; the common mistakes (swapped or non-PEM files) are caught here with the file's name.
@@ -42,9 +33,9 @@ absl::StatusOr<std::unique_ptr<CsdbServer>> CsdbServer::Start(csdb::Database* db
     if (options.tls_cert_file.empty() || options.tls_key_file.empty()) {
       return absl::InvalidArgumentError("TLS needs both a certificate and a key file");
     }
-    absl::StatusOr<std::string> cert = ReadFile(options.tls_cert_file);
+    absl::StatusOr<std::string> cert = ReadWholeFile(options.tls_cert_file);
     if (!cert.ok()) return cert.status();
-    absl::StatusOr<std::string> key = ReadFile(options.tls_key_file);
+    absl::StatusOr<std::string> key = ReadWholeFile(options.tls_key_file);
     if (!key.ok()) return key.status();
     if (absl::Status st = CheckPem(*cert, "CERTIFICATE-----", options.tls_cert_file, "certificate"); !st.ok()) {
       return st;

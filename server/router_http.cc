@@ -4,10 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
-#include <sstream>
 #include <unordered_set>
 #include <utility>
 
@@ -15,6 +13,7 @@
 #include "absl/strings/str_format.h"
 #include "proto/router.grpc.pb.h"
 #include "router/base/geo.h"
+#include "server/server_main.h"
 
 namespace evr::server {
 namespace {
@@ -85,14 +84,6 @@ class NetworkCache {
   std::map<int, std::string> by_zoom_;
 };
 
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read '", path, "'"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 std::string DefaultWebDir() {
@@ -162,7 +153,7 @@ absl::Status AddRouterRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> ch
   }
   // Read on every call, so that an edited page shows without a restart.
   http.Handle("GET", "/", [index](const HttpRequest&) {
-    absl::StatusOr<std::string> page = ReadFile(index);
+    absl::StatusOr<std::string> page = ReadWholeFile(index);
     if (!page.ok()) return ErrorResponse(404, "NOT_FOUND", std::string(page.status().message()));
     HttpResponse r;
     r.body = *std::move(page);

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include <pthread.h>
 
@@ -65,6 +67,14 @@ void ServeUntilSignal(const ServerMainOptions& options, const sigset_t& signals,
   sigwait(&signals, &signal_number);
   spdlog::info("signal {}: health NOT_SERVING, draining for up to {} s", signal_number, options.drain_s);
   shutdown(std::chrono::milliseconds(static_cast<int64_t>(options.drain_s * 1000)));
+}
+
+absl::StatusOr<std::string> ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot read '", path, "'"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace evr::server

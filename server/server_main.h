@@ -9,6 +9,7 @@
 
 #include <signal.h>
 
+#include "absl/status/statusor.h"
 #include "router/tools/flags.h"
 
 namespace evr::server {
@@ -31,6 +32,9 @@ void AddServerFlags(Flags& flags, std::string* listen, ServerMainOptions* option
 
 // Writes `port` to `path` (a temporary name renamed, so a reader never sees a partial number).
 void WritePortFile(const std::string& path, int port);
+
+// The whole file (TLS keys, web pages); NOT_FOUND naming it when it cannot be read.
+absl::StatusOr<std::string> ReadWholeFile(const std::string& path);
 
 // Blocks SIGINT and SIGTERM in the calling thread and every thread it starts afterwards, so that
 // only ServeUntilSignal sees them (OSRM's way). Call it before any thread starts.

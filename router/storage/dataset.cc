@@ -157,7 +157,10 @@ absl::StatusOr<DataSet> DataSet::Open(const std::string& path) {
   const uint64_t table_end = sizeof(FileHeader) + uint64_t{header.section_count} * sizeof(SectionEntry);
   if (table_end > size) return fail(absl::StrCat("truncated: section table ends at byte ", table_end));
   std::vector<SectionEntry> table(header.section_count);
-  std::memcpy(table.data(), ds.data_ + sizeof(FileHeader), table.size() * sizeof(SectionEntry));
+  // An empty table has no storage to copy into (memcpy to null is undefined even for 0 bytes).
+  if (!table.empty()) {
+    std::memcpy(table.data(), ds.data_ + sizeof(FileHeader), table.size() * sizeof(SectionEntry));
+  }
   if (TableChecksum(header, table.data(), table.size()) != header.table_checksum) {
     return fail("header or section table corrupt (checksum mismatch)");
   }

@@ -1,6 +1,5 @@
 // Bidirectional CH query with stall-on-demand, one-to-many, buckets and unpacking.
 #include <algorithm>
-#include <functional>
 #include <tuple>
 
 #include "absl/strings/str_cat.h"
@@ -26,65 +25,58 @@ ChView View(const ChData& ch) {
 }
 
 void ContractionHierarchyQuery::Side::Reset() {
-  for (uint32_t r : touched) dist[r] = kInfDistance;
+  for (uint32_t r : touched) label[r] = Label{};
   touched.clear();
-  heap.clear();
+  heap.Clear();
 }
 
 ContractionHierarchyQuery::ContractionHierarchyQuery(const ChView& ch) : ch_(ch) {
   for (Side* s : {&forward_, &backward_}) {
-    s->dist.assign(ch.node_count(), kInfDistance);
-    s->parent_arc.assign(ch.node_count(), kNoArc);
-    s->parent.assign(ch.node_count(), kNoArc);
+    s->label.assign(ch.node_count(), Label{});
+    s->heap = IndexedMinHeap<uint64_t>(ch.node_count());
   }
 }
 
 void ContractionHierarchyQuery::Start(Side& side, uint32_t rank) {
   side.Reset();
-  side.dist[rank] = 0;
-  side.parent_arc[rank] = kNoArc;
-  side.parent[rank] = kNoArc;
+  side.label[rank] = Label{0, kNoArc};
   side.touched.push_back(rank);
-  side.heap.emplace_back(0, rank);
+  side.heap.PushOrDecrease(0, rank);
 }
 
 uint32_t ContractionHierarchyQuery::SettleNext(Side& side, bool forward) {
-  while (!side.heap.empty()) {
-    std::pop_heap(side.heap.begin(), side.heap.end(), std::greater<>());
-    const auto [d, r] = side.heap.back();
-    side.heap.pop_back();
-    if (d > side.dist[r]) continue;
-    ++settled_;
-    // Stall-on-demand: r is reached shorter through a higher node already in this search, so no
-    // shortest path continues upward from r.
-    const auto& stall_first = forward ? ch_.first_down : ch_.first_up;
-    const auto& stall_other = forward ? ch_.down_tail : ch_.up_head;
-    const auto& stall_weight = forward ? ch_.down_weight : ch_.up_weight;
-    bool stalled = false;
-    for (uint32_t i = stall_first[r]; i < stall_first[r + 1] && !stalled; ++i) {
-      const uint64_t via = side.dist[stall_other[i]];
-      stalled = via != kInfDistance && via + stall_weight[i] < d;
-    }
-    if (stalled) return r;
-    const auto& first = forward ? ch_.first_up : ch_.first_down;
-    const auto& other = forward ? ch_.up_head : ch_.down_tail;
-    const auto& weight = forward ? ch_.up_weight : ch_.down_weight;
-    const auto& arc = forward ? ch_.up_arc : ch_.down_arc;
-    for (uint32_t i = first[r]; i < first[r + 1]; ++i) {
-      const uint32_t s = other[i];
-      const uint64_t nd = d + weight[i];
-      if (nd < side.dist[s]) {
-        if (side.dist[s] == kInfDistance) side.touched.push_back(s);
-        side.dist[s] = nd;
-        side.parent[s] = r;
-        side.parent_arc[s] = arc[i];
-        side.heap.emplace_back(nd, s);
-        std::push_heap(side.heap.begin(), side.heap.end(), std::greater<>());
-      }
-    }
-    return r;
+  return forward ? Settle<true>(side) : Settle<false>(side);
+}
+
+template <bool kForward>
+uint32_t ContractionHierarchyQuery::Settle(Side& side) {
+  constexpr bool forward = kForward;
+  if (side.heap.empty()) return kNoArc;
+  const auto [d, r] = side.heap.Pop();
+  ++settled_;
+  // Stall-on-demand: r is reached shorter through a higher node already in this search, so no
+  // shortest path continues upward from r.
+  const auto& stall_first = forward ? ch_.first_down : ch_.first_up;
+  const auto& stall_other = forward ? ch_.down_tail : ch_.up_head;
+  const auto& stall_weight = forward ? ch_.down_weight : ch_.up_weight;
+  for (uint32_t i = stall_first[r]; i < stall_first[r + 1]; ++i) {
+    const uint64_t via = side.label[stall_other[i]].dist;
+    if (via != kInfDistance && via + stall_weight[i] < d) return r;
   }
-  return kNoArc;
+  const auto& first = forward ? ch_.first_up : ch_.first_down;
+  const auto& other = forward ? ch_.up_head : ch_.down_tail;
+  const auto& weight = forward ? ch_.up_weight : ch_.down_weight;
+  for (uint32_t i = first[r]; i < first[r + 1]; ++i) {
+    const uint32_t s = other[i];
+    const uint64_t nd = d + weight[i];
+    Label& l = side.label[s];
+    if (nd < l.dist) {
+      if (l.dist == kInfDistance) side.touched.push_back(s);
+      l = Label{nd, i};
+      side.heap.PushOrDecrease(nd, s);
+    }
+  }
+  return r;
 }
 
 uint64_t ContractionHierarchyQuery::Distance(uint32_t source, uint32_t target) {
@@ -99,8 +91,8 @@ uint64_t ContractionHierarchyQuery::Distance(uint32_t source, uint32_t target) {
   while (true) {
     // A direction whose smallest key reaches the best meeting cannot improve it: it stops, and
     // the other goes on alone.
-    const bool f_open = !forward_.heap.empty() && forward_.heap.front().first < best_;
-    const bool b_open = !backward_.heap.empty() && backward_.heap.front().first < best_;
+    const bool f_open = !forward_.heap.empty() && forward_.heap.MinKey() < best_;
+    const bool b_open = !backward_.heap.empty() && backward_.heap.MinKey() < best_;
     if (!f_open && !b_open) break;
     const bool forward = f_open && (forward_turn || !b_open);
     forward_turn = !forward_turn;
@@ -108,8 +100,9 @@ uint64_t ContractionHierarchyQuery::Distance(uint32_t source, uint32_t target) {
     const Side& other = forward ? backward_ : forward_;
     const uint32_t r = SettleNext(side, forward);
     if (r == kNoArc) continue;
-    if (other.dist[r] != kInfDistance && side.dist[r] + other.dist[r] < best_) {
-      best_ = side.dist[r] + other.dist[r];
+    const uint64_t other_dist = other.label[r].dist;
+    if (other_dist != kInfDistance && side.label[r].dist + other_dist < best_) {
+      best_ = side.label[r].dist + other_dist;
       meeting_ = r;
     }
   }
@@ -130,18 +123,28 @@ void ContractionHierarchyQuery::UnpackArc(uint32_t ch_arc, std::vector<uint32_t>
   }
 }
 
+std::vector<uint32_t> ContractionHierarchyQuery::PathDown(const Side& side, bool forward, uint32_t rank) const {
+  // A label keeps only the index of the arc it came by; the rank that arc leaves is the one whose
+  // slice of the side's graph holds that index (found by binary search, only when a path is asked).
+  const auto& first = forward ? ch_.first_up : ch_.first_down;
+  const auto& arc = forward ? ch_.up_arc : ch_.down_arc;
+  const uint32_t start = forward ? source_rank_ : target_rank_;
+  std::vector<uint32_t> ch_arcs;
+  for (uint32_t r = rank; r != start && side.label[r].via != kNoArc;) {
+    const uint32_t i = side.label[r].via;
+    ch_arcs.push_back(arc[i]);
+    r = static_cast<uint32_t>(std::upper_bound(first.begin(), first.end(), i) - first.begin() - 1);
+  }
+  return ch_arcs;
+}
+
 std::vector<uint32_t> ContractionHierarchyQuery::PathArcs() const {
   std::vector<uint32_t> arcs;
   if (meeting_ == kNoArc) return arcs;
-  std::vector<uint32_t> up;
-  for (uint32_t r = meeting_; forward_.parent_arc[r] != kNoArc && r != source_rank_; r = forward_.parent[r]) {
-    up.push_back(forward_.parent_arc[r]);
-  }
+  std::vector<uint32_t> up = PathDown(forward_, true, meeting_);
   std::reverse(up.begin(), up.end());
   for (uint32_t a : up) UnpackArc(a, &arcs);
-  for (uint32_t r = meeting_; backward_.parent_arc[r] != kNoArc && r != target_rank_; r = backward_.parent[r]) {
-    UnpackArc(backward_.parent_arc[r], &arcs);
-  }
+  for (uint32_t a : PathDown(backward_, false, meeting_)) UnpackArc(a, &arcs);
   return arcs;
 }
 
@@ -152,9 +155,10 @@ void ContractionHierarchyQuery::FullUpward(Side& side, bool forward) {
 
 uint64_t ContractionHierarchyQuery::MeetPruned(Side& searching, const Side& full, bool forward) {
   uint64_t best = kInfDistance;
-  while (!searching.heap.empty() && searching.heap.front().first < best) {
+  while (!searching.heap.empty() && searching.heap.MinKey() < best) {
     const uint32_t r = SettleNext(searching, forward);
-    if (r != kNoArc && full.dist[r] != kInfDistance) best = std::min(best, searching.dist[r] + full.dist[r]);
+    const uint64_t full_dist = full.label[r].dist;
+    if (full_dist != kInfDistance) best = std::min(best, searching.label[r].dist + full_dist);
   }
   return best;
 }
@@ -201,7 +205,7 @@ ChBuckets ContractionHierarchyQuery::MakeBuckets(std::span<const uint32_t> ends,
     Start(side, ch_.rank[ends[j]]);
     FullUpward(side, !toward_ends);
     for (uint32_t r : side.touched) {
-      if (side.dist[r] != kInfDistance) entries.emplace_back(r, j, side.dist[r]);
+      if (side.label[r].dist != kInfDistance) entries.emplace_back(r, j, side.label[r].dist);
     }
   }
   // touched also holds nodes reached but beaten later; their dist is the final tentative one,
@@ -227,7 +231,7 @@ void ContractionHierarchyQuery::ScanBuckets(uint32_t node, const ChBuckets& buck
   Start(side, ch_.rank[node]);
   FullUpward(side, buckets.toward_ends);
   for (uint32_t r : side.touched) {
-    const uint64_t d = side.dist[r];
+    const uint64_t d = side.label[r].dist;
     if (d == kInfDistance) continue;
     for (uint32_t i = buckets.first[r]; i < buckets.first[r + 1]; ++i) {
       uint64_t& o = out[buckets.end[i]];
@@ -243,7 +247,7 @@ std::vector<uint64_t> ContractionHierarchyQuery::OneToAll(uint32_t source) {
   FullUpward(forward_, true);
   const uint32_t n = ch_.node_count();
   std::vector<uint64_t> d(n, kInfDistance);
-  for (uint32_t r : forward_.touched) d[r] = forward_.dist[r];
+  for (uint32_t r : forward_.touched) d[r] = forward_.label[r].dist;
   // Every shortest path climbs to its highest node and then only descends: each rank takes the
   // best of its upward distance and its higher in-neighbours, which are final by then.
   for (uint32_t r = n; r-- > 0;) {
@@ -264,7 +268,7 @@ std::vector<uint64_t> ContractionHierarchyQuery::AllToOne(uint32_t target) {
   FullUpward(backward_, false);
   const uint32_t n = ch_.node_count();
   std::vector<uint64_t> d(n, kInfDistance);
-  for (uint32_t r : backward_.touched) d[r] = backward_.dist[r];
+  for (uint32_t r : backward_.touched) d[r] = backward_.label[r].dist;
   for (uint32_t r = n; r-- > 0;) {
     for (uint32_t i = ch_.first_up[r]; i < ch_.first_up[r + 1]; ++i) {
       const uint64_t via = d[ch_.up_head[i]];

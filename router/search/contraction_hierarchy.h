@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "router/base/indexed_heap.h"
 #include "router/base/progress.h"
 #include "router/network/metric.h"
 
@@ -88,20 +89,29 @@ class ContractionHierarchyQuery {
   uint64_t last_settled() const { return settled_; }
 
  private:
+  // One search direction. Its tentative distance and the arc it came by share one slot, so that
+  // an improving relax writes one cache line; the heap holds each rank once (decrease-key), which
+  // together made the query ~25 % faster than three arrays and a lazy binary heap (README).
+  struct Label {
+    uint64_t dist = kInfDistance;
+    uint32_t via = kNoArc;  // index of the arc into this rank in the side's graph; kNoArc at start
+  };
   struct Side {
-    std::vector<uint64_t> dist;
-    std::vector<uint32_t> parent_arc;  // CH arc into this rank (kNoArc at the start)
-    std::vector<uint32_t> parent;      // previous rank
+    std::vector<Label> label;
     std::vector<uint32_t> touched;
-    std::vector<std::pair<uint64_t, uint32_t>> heap;
+    IndexedMinHeap<uint64_t> heap;
     void Reset();
   };
   void Start(Side& side, uint32_t rank);
   // Settles one rank of `side`; `forward` picks the graph. Returns the rank, or kNoArc if empty.
   uint32_t SettleNext(Side& side, bool forward);
+  template <bool kForward>
+  uint32_t Settle(Side& side);  // SettleNext with the graph picked at compile time
   void FullUpward(Side& side, bool forward);
   uint64_t MeetPruned(Side& searching, const Side& full, bool forward);
   void UnpackArc(uint32_t ch_arc, std::vector<uint32_t>* out) const;
+  // The CH arcs of `side`'s search from its start up to `rank`, from `rank` down.
+  std::vector<uint32_t> PathDown(const Side& side, bool forward, uint32_t rank) const;
 
   ChView ch_;
   Side forward_, backward_;

@@ -552,7 +552,7 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
   const bool station_sets = router.station_sets_budget() > 0 && router.station_sets_budget() >= budget_mwh;
   const bool station_trees = !trees.empty() && trees[0].budget() >= budget_mwh;
   if (from < station_count_ && to < station_count_ && station_sets) {
-    routes = router.StationRoutes(from, to, with_paths);
+    routes = router.StationRoutes(from, to, with_paths, kInfDistance, max_time_ms);
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   } else if (from == origin() && to < station_count_ && station_trees && !with_paths) {
     if (!MakeTrees(origin_trees_, origin_trees_budget_, true, origin_node_, budget_mwh)) return {};
@@ -560,9 +560,9 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
   } else if (from < station_count_ && to == destination() && station_trees && !with_paths) {
     if (!MakeTrees(destination_trees_, destination_trees_budget_, false, request_.destination, budget_mwh)) return {};
     routes = router.RoutesToTrees(from, destination_trees_, budget_mwh);
-  } else if (from == origin() && to != destination() && !with_paths) {
+  } else if (from == origin() && to != destination()) {
     // Every leg out of the origin shares its source: one pair of bound sweeps from it serves them.
-    routes = router.RoutesFromSource(origin_node_, NodeOf(to), budget_mwh, max_time_ms);
+    routes = router.RoutesFromSource(origin_node_, NodeOf(to), budget_mwh, max_time_ms, with_paths);
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   } else {
     routes = router.Routes(NodeOf(from), NodeOf(to), budget_mwh, 0, with_paths, max_time_ms);
@@ -655,7 +655,8 @@ void Planner::PlanSearch::AddStopAndLeg(uint32_t from, uint32_t to, Plan* plan) 
   leg.soc_end = leg.soc_start - Kwh(leg.cost.energy_mwh) / cap_;
   if (request_.with_paths) {
     // The route's steps: its edge again, with paths, and the route of the same cost and level.
-    for (ParetoRoute& r : EdgeRoutes(from, to, leg.cost.energy_mwh, true)) {
+    // Cut at the route's energy and time, the search stays inside the route's box.
+    for (ParetoRoute& r : EdgeRoutes(from, to, leg.cost.energy_mwh, true, leg.cost.time_ms)) {
       if (r.cost == leg.cost && r.level == leg.level) {
         leg.steps = std::move(r.steps);
         break;

@@ -66,16 +66,12 @@ std::vector<ParetoRoute> ParetoRouter::Routes(uint32_t source, uint32_t target, 
 std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                  bool with_paths, uint64_t max_time_ms) {
   interrupted_ = absl::OkStatus();
-  if (bounds_target_ != target) {
-    time_bound_ = time_query_.AllToOne(target);
-    energy_bound_ = energy_query_.AllToOne(target);
-    bounds_target_ = target;
-  }
+  const TargetBounds& bounds = BoundsTo(target);
   std::vector<ParetoRoute> routes;
   for (uint32_t level = 0; level < levels_.size(); ++level) {
     BoaStarSearch& boa = Boa(level);
     std::vector<ParetoPath> paths =
-        boa.RunWithBounds(source, target, energy_budget_mwh, time_bound_, energy_bound_, max_time_ms);
+        boa.RunWithBounds(source, target, energy_budget_mwh, bounds.time, bounds.energy, max_time_ms);
     if (!boa.interrupted().ok()) {
       interrupted_ = boa.interrupted();
       return {};
@@ -92,11 +88,21 @@ std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t targe
   return MergeLevels(std::move(routes));
 }
 
+const ParetoRouter::TargetBounds& ParetoRouter::BoundsTo(uint32_t target) {
+  if (bounds_to_[1].node == target) std::swap(bounds_to_[0], bounds_to_[1]);
+  if (bounds_to_[0].node == target) return bounds_to_[0];
+  std::swap(bounds_to_[0], bounds_to_[1]);  // the older one makes room
+  bounds_to_[0].time = time_query_.AllToOne(target);
+  bounds_to_[0].energy = energy_query_.AllToOne(target);
+  bounds_to_[0].node = target;
+  return bounds_to_[0];
+}
+
 // A level's routes beyond max_time_ms cannot dominate the others' routes within it, so the merged
 // set cut at max_time_ms is the merge of the cut sets.
 std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                                        uint64_t max_time_ms) {
-  if (!UsesBoaStar()) return ChRoutes(source, target, energy_budget_mwh, 0, false);
+                                                        uint64_t max_time_ms, bool with_paths) {
+  if (!UsesBoaStar()) return ChRoutes(source, target, energy_budget_mwh, 0, with_paths);
   interrupted_ = absl::OkStatus();
   if (bounds_source_ != source) {
     source_time_ = time_query_.OneToAll(source);
@@ -106,9 +112,14 @@ std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_
   std::vector<ParetoRoute> routes;
   for (uint32_t level = 0; level < levels_.size(); ++level) {
     BoaStarSearch& boa = Boa(level);
-    for (const ParetoPath& p :
+    for (ParetoPath& p :
          boa.RunBackwardWithBounds(source, target, energy_budget_mwh, source_time_, source_energy_, max_time_ms)) {
-      routes.push_back({p.cost, level, {}});
+      ParetoRoute r{p.cost, level, {}};
+      if (with_paths) {
+        r.steps = std::move(p.steps);  // the backward search gives them from the source on
+        MapToBase(level, &r.steps);
+      }
+      routes.push_back(std::move(r));
     }
     if (!boa.interrupted().ok()) {
       interrupted_ = boa.interrupted();
@@ -146,13 +157,15 @@ uint64_t StationSetsBudget(const RoutingData& data) {
 }
 
 std::vector<ParetoRoute> ParetoRouter::StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
-                                                     uint64_t energy_budget_mwh) {
-  return data_.pairs.has_value() ? PairRoutes(from_station, to_station, with_paths, energy_budget_mwh)
-                                 : TreeRoutes(from_station, to_station, with_paths, energy_budget_mwh);
+                                                     uint64_t energy_budget_mwh, uint64_t max_time_ms) {
+  if (data_.pairs.has_value()) return PairRoutes(from_station, to_station, with_paths, energy_budget_mwh, max_time_ms);
+  std::vector<ParetoRoute> routes = TreeRoutes(from_station, to_station, with_paths, energy_budget_mwh);
+  if (with_paths) std::erase_if(routes, [&](const ParetoRoute& r) { return r.cost.time_ms > max_time_ms; });
+  return routes;
 }
 
 std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
-                                                  uint64_t energy_budget_mwh) {
+                                                  uint64_t energy_budget_mwh, uint64_t max_time_ms) {
   interrupted_ = absl::OkStatus();
   // A station to itself: the empty route at level 0, as the trees answer.
   if (from_station == to_station) return {ParetoRoute{{0, 0}, 0, {}}};
@@ -169,7 +182,11 @@ std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_
     if (p.cost.energy_mwh <= energy_budget_mwh) routes.push_back({p.cost, p.level, {}});
   }
   if (!with_paths) return routes;
+  std::erase_if(routes, [&](const ParetoRoute& r) { return r.cost.time_ms > max_time_ms; });
   const uint32_t source = data_.network.station_node[from_station], target = data_.network.station_node[to_station];
+  // The CHs' exact distances bound every level from below (BoaRoutes), and with the time cap the
+  // search stays inside the box of the routes asked for; a plan's leg asks for one route.
+  const TargetBounds& bounds = BoundsTo(target);
   for (uint32_t level = 0; level < levels_.size(); ++level) {
     uint64_t most = 0;
     bool any = false;
@@ -179,7 +196,7 @@ std::vector<ParetoRoute> ParetoRouter::PairRoutes(uint32_t from_station, uint32_
     if (!any) continue;
     // The level's own Pareto set within that energy holds every merged point of the level.
     BoaStarSearch& boa = Boa(level);
-    std::vector<ParetoPath> paths = boa.Run(source, target, most);
+    std::vector<ParetoPath> paths = boa.RunWithBounds(source, target, most, bounds.time, bounds.energy, max_time_ms);
     if (!boa.interrupted().ok()) {
       interrupted_ = boa.interrupted();
       return {};

@@ -1,6 +1,7 @@
 #ifndef EVROUTE_ROUTER_SEARCH_PARETO_ROUTER_H_
 #define EVROUTE_ROUTER_SEARCH_PARETO_ROUTER_H_
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -41,11 +42,12 @@ class ParetoRouter {
   std::vector<ParetoRoute> Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance,
                                   double epsilon = 0, bool with_paths = false, uint64_t max_time_ms = kInfDistance);
 
-  // The same set as Routes() (exact, costs only) for many queries out of one source, such as a
-  // planner's legs from its origin: BOA* runs backward from the target with bounds from the
-  // source, whose two one-to-all sweeps are made once per source and kept.
+  // The same set as Routes() (exact) for many queries out of one source, such as a planner's
+  // legs from its origin: BOA* runs backward from the target with bounds from the source, whose
+  // two one-to-all sweeps are made once per source and kept (so the path of the plan's first leg
+  // costs no new sweep either).
   std::vector<ParetoRoute> RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                            uint64_t max_time_ms = kInfDistance);
+                                            uint64_t max_time_ms = kInfDistance, bool with_paths = false);
 
   // kAuto: BOA* when a level's Pareto CH kept a core (its searches then spend their time in the
   // core's dense label sets), else the Pareto CH (fully contracted, microseconds).
@@ -55,9 +57,12 @@ class ParetoRouter {
   // Between two stations, from the precomputed station pairs when the data set has them, else
   // from the stations' trees: every route within the lesser of energy_budget_mwh and
   // station_sets_budget() (the exact Pareto set within that budget). With paths from pairs, each
-  // level's paths come from one BOA* search cut at that level's most energy.
+  // level's paths come from one BOA* search cut at that level's most energy and at `max_time_ms`;
+  // with paths and `max_time_ms`, only the routes of at most that time are returned (a caller
+  // that wants one route's path passes its time: the search then stays inside that route's box).
   std::vector<ParetoRoute> StationRoutes(uint32_t from_station, uint32_t to_station, bool with_paths = false,
-                                         uint64_t energy_budget_mwh = kInfDistance);
+                                         uint64_t energy_budget_mwh = kInfDistance,
+                                         uint64_t max_time_ms = kInfDistance);
   // The budget StationRoutes answers within (0: neither pairs nor trees prepared).
   uint64_t station_sets_budget() const { return StationSetsBudget(data_); }
 
@@ -84,9 +89,15 @@ class ParetoRouter {
   const absl::Status& interrupted() const { return interrupted_; }
 
  private:
+  struct TargetBounds {  // see bounds_to_
+    uint32_t node = ~uint32_t{0};
+    std::vector<uint64_t> time, energy;
+  };
   void MapToBase(uint32_t level, std::vector<PathStep>* steps) const;
   std::vector<ParetoRoute> PairRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
-                                      uint64_t energy_budget_mwh);
+                                      uint64_t energy_budget_mwh, uint64_t max_time_ms);
+  // Time and energy from every node to `target` by the CHs' sweeps, kept for the next calls.
+  const TargetBounds& BoundsTo(uint32_t target);
   std::vector<ParetoRoute> ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, double epsilon,
                                     bool with_paths);
   std::vector<ParetoRoute> BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, bool with_paths,
@@ -101,10 +112,11 @@ class ParetoRouter {
   std::vector<ParetoChQuery> queries_;
   std::vector<std::unique_ptr<BoaStarSearch>> boa_;  // per level, made on first use
   NodePairSearch node_pair_search_ = NodePairSearch::kAuto;
-  // BOA*'s bounds: time and energy to `bounds_target_` from every node, by the CHs' sweeps.
+  // BOA*'s bounds: time and energy to `node` from every node, by the CHs' sweeps. Two targets are
+  // kept, the last used first: a plan's paths ask for its destination's (made by its search) and
+  // for each stop's in turn, and one sweep pair costs about as much as the search it guides.
   ContractionHierarchyQuery time_query_, energy_query_;
-  uint32_t bounds_target_ = ~uint32_t{0};
-  std::vector<uint64_t> time_bound_, energy_bound_;
+  std::array<TargetBounds, 2> bounds_to_;
   // RoutesFromSource's bounds: time and energy from `bounds_source_` to every node.
   uint32_t bounds_source_ = ~uint32_t{0};
   std::vector<uint64_t> source_time_, source_energy_;

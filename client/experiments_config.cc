@@ -140,6 +140,20 @@ absl::Status SetConfigValue(ExperimentConfig& c, std::string_view key_in, std::s
       }
     }
     c.strategies = *v;
+  } else if (key == "network") {
+    if (value != "skeleton" && value != "germany-like") {
+      return absl::InvalidArgumentError(
+          absl::StrCat("network '", std::string(value), "' is neither skeleton nor germany-like"));
+    }
+    c.network = value;
+  } else if (key == "trip_ends") {
+    if (value != "uniform" && value != "population") {
+      return absl::InvalidArgumentError(
+          absl::StrCat("trip_ends '", std::string(value), "' is neither uniform nor population"));
+    }
+    c.trip_ends = value;
+  } else if (key == "places") {
+    c.places = value;
   } else if (key == "fleet_args") {
     c.fleet_args.clear();
     for (absl::string_view a : absl::StrSplit(absl::string_view(value.data(), value.size()), ' ', absl::SkipEmpty())) {
@@ -184,6 +198,9 @@ absl::Status ValidateConfig(const ExperimentConfig& c, bool need_servers) {
   if (!c.strategies.empty() && c.strategy_penetrations.empty()) {
     return absl::InvalidArgumentError("strategies are set but strategy_penetrations is empty");
   }
+  if ((c.trip_ends == "population") != !c.places.empty()) {
+    return absl::InvalidArgumentError("trip_ends = population and places = FILE go together");
+  }
   if (!c.penetration_experiment && !c.statistics_experiment && c.strategies.empty()) {
     return absl::InvalidArgumentError("nothing to run: no experiment is enabled");
   }
@@ -207,6 +224,9 @@ std::string ConfigKeysHelp() {
   utilization_penetrations = 0,0.5,1   report: peak-hour utilization figure
   jobs = 1                        evr-fleet processes at once
   scenario_prefix = exp           CSDB scenario of a run = PREFIX-RUNNAME
+  network = skeleton              skeleton or germany-like: what scripts/experiments prepares
+  trip_ends = uniform             evr-fleet --trip-ends: uniform or population (needs places)
+  places = FILE                   evr-fleet --places: towns with populations (GeoNames CSV)
   fleet_args =                    extra evr-fleet arguments, space-separated
   gnuplot = gnuplot               gnuplot binary
 )";

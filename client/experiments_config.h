@@ -45,7 +45,14 @@ struct ExperimentConfig {
   int jobs = 1;                         // evr-fleet processes at once
   std::string scenario_prefix = "exp";  // CSDB scenario = prefix + "-" + run name
   std::vector<std::string> fleet_args;  // passed to every evr-fleet as is
-  std::string gnuplot = "gnuplot";      // a name looked up in PATH, or a path
+  // Which network scripts/experiments prepares and serves (issue #16): "skeleton" (the ETISplus
+  // Autobahn graph, the default) or "germany-like" (evr-synth grown from the real skeleton, towns
+  // and motorway nodes). evr-experiments itself does not use it.
+  std::string network = "skeleton";
+  // evr-fleet --trip-ends: "uniform" (node pairs) or "population" (at the towns of `places`).
+  std::string trip_ends = "uniform";
+  std::string places;               // evr-fleet --places, a towns CSV with populations
+  std::string gnuplot = "gnuplot";  // a name looked up in PATH, or a path
 };
 
 // Sets one key (the config file's key, or a flag's name without "--") from its text value.

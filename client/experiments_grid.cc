@@ -126,6 +126,9 @@ std::vector<std::string> FleetCommand(const RunSpec& run, const ExperimentConfig
   }
   argv.push_back("--out");
   argv.push_back(fs::absolute(RunDir(out_dir, run.name)).string());
+  if (config.trip_ends == "population") {
+    argv.insert(argv.end(), {"--trip-ends", "population", "--places", fs::absolute(config.places).string()});
+  }
   argv.insert(argv.end(), config.fleet_args.begin(), config.fleet_args.end());
   return argv;
 }

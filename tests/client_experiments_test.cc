@@ -155,6 +155,16 @@ TEST_CASE("config: keys, lists, percentages, booleans; errors name the line", "[
   CHECK(error("strategies = adaptive,greedy\n").find("unknown strategy 'greedy'") != std::string::npos);
   CHECK(error("penetrations = 0,,1\n").find("empty list item") != std::string::npos);
   CHECK(error("scenario_prefix = My.Grid\n").find("line 1: scenario_prefix 'My.Grid' must be") == 0);
+  CHECK(error("network = europe\n").find("line 1: network 'europe' is neither") == 0);
+  CHECK(error("trip_ends = towns\n").find("line 1: trip_ends 'towns' is neither") == 0);
+
+  // The Germany-like network's keys; population trip ends need a places file.
+  evr::ExperimentConfig de;
+  REQUIRE(evr::ParseConfig("network = germany-like\ntrip_ends = population\n", de).ok());
+  CHECK(de.network == "germany-like");
+  CHECK(evr::ValidateConfig(de, false).message() == "trip_ends = population and places = FILE go together");
+  REQUIRE(evr::SetConfigValue(de, "places", "/data/towns.csv").ok());
+  CHECK(evr::ValidateConfig(de, false).ok());
 
   evr::ExperimentConfig none;
   CHECK_FALSE(evr::ValidateConfig(none, true).ok());  // no addresses
@@ -245,7 +255,15 @@ TEST_CASE("grid: the evr-fleet command line of a run", "[experiments]") {
   CHECK(after("--scenario") == "exp-min-charge-p050-s3-stats");
   CHECK(after("--statistics") == "/tmp/out/runs/adaptive-p050-s3/statistics.csv");
   CHECK(after("--out") == "/tmp/out/runs/min-charge-p050-s3-stats");
+  CHECK(after("--trip-ends") == "<absent>");  // uniform: evr-fleet's default
   CHECK(argv.back() == "3");
+  c.trip_ends = "population";
+  c.places = "/data/towns.csv";
+  const std::vector<std::string> weighted = evr::FleetCommand(spec, c, "/tmp/out");
+  const auto at = std::find(weighted.begin(), weighted.end(), "--trip-ends");
+  REQUIRE(weighted.end() - at >= 4);
+  CHECK(std::vector<std::string>(at, at + 4) ==
+        std::vector<std::string>{"--trip-ends", "population", "--places", "/data/towns.csv"});
 }
 
 namespace {

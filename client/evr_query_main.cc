@@ -40,6 +40,10 @@ constexpr char kUsage[] = R"(usage:
   evr-query [--router ADDR] pareto --from WAYPOINT --to WAYPOINT [--budget KWH] [--epsilon E]
       [--costs-only] [--json] [--geojson FILE]
   evr-query [--router ADDR] info [--stations] [--json]
+  evr-query [--router ADDR] range --from WAYPOINT [--battery KWH] [--preset NAME] [--soc X]
+      [--reserve X] [--end-soc X] [--min-arrival-soc X] [--min-charger-arrival-soc X]
+      [--aux-power-kw KW] [--consumption-factor F] [--max-stops N] [--sectors N] [--min-kw KW]
+      [--exclude stations/N ...] [--nodes] [--json] [--geojson FILE]
 
 WAYPOINT is LAT,LNG (snapped to the nearest road within 5 km), stations/N or nodes/N.
 --router defaults to 127.0.0.1:50051, --deadline-ms to 60000. Waits come from the router's
@@ -57,6 +61,7 @@ struct Args {
   std::vector<std::string> vias;
   bool json = false, statistics = false, no_csdb = false, stations = false, waits_fallback = false;
   bool costs_only = false;
+  bool nodes = false;
 };
 
 absl::Status Usage(const std::string& message) { return absl::InvalidArgumentError(message); }
@@ -90,7 +95,9 @@ void AddFlags(Flags& flags, Args& a) {
                                            {"--scenario", "S", "CSDB scenario"},
                                            {"--geojson", "FILE", "write the routes as GeoJSON"},
                                            {"--budget", "KWH", "energy budget (pareto)"},
-                                           {"--epsilon", "E", "Pareto epsilon"}};
+                                           {"--epsilon", "E", "Pareto epsilon"},
+                                           {"--max-stops", "N", "range: charging stops allowed (default 0)"},
+                                           {"--sectors", "N", "range: sectors of the outline (default 72)"}};
   for (const auto& [name, value_name, help] : kValued) {
     flags.Value(name, value_name, help, [&a, name = std::string(name)](const std::string& v) {
       a.values[name] = v;
@@ -112,7 +119,8 @@ void AddFlags(Flags& flags, Args& a) {
   flags.Switch("--waits-fallback", &a.waits_fallback, true, "zero waits if --csdb cannot be reached");
   flags.Switch("--stations", &a.stations, true, "info: list the stations");
   flags.Switch("--costs-only", &a.costs_only, true, "pareto: times and energies only (no lengths, no paths)");
-  flags.Positional("COMMAND", "plan, pareto or info", [&a](const std::string& v) {
+  flags.Switch("--nodes", &a.nodes, true, "range: return the reachable nodes (with --json)");
+  flags.Positional("COMMAND", "plan, pareto, info or range", [&a](const std::string& v) {
     a.command = v;
     return absl::OkStatus();
   });
@@ -120,11 +128,14 @@ void AddFlags(Flags& flags, Args& a) {
 
 // What single flags cannot tell: the command and the flags it needs.
 absl::Status CheckArgs(const Args& a) {
-  if (a.command != "plan" && a.command != "pareto" && a.command != "info") {
-    return Usage(a.command.empty() ? "a command is required: plan, pareto or info"
+  if (a.command != "plan" && a.command != "pareto" && a.command != "info" && a.command != "range") {
+    return Usage(a.command.empty() ? "a command is required: plan, pareto, info or range"
                                    : absl::StrCat("unknown command '", a.command, "'"));
   }
-  if (a.command != "info" && (!a.values.count("--from") || !a.values.count("--to"))) {
+  if (a.command == "range" && (!a.values.count("--from") || a.values.count("--to"))) {
+    return Usage("range needs --from (and no --to)");
+  }
+  if (a.command != "info" && a.command != "range" && (!a.values.count("--from") || !a.values.count("--to"))) {
     return Usage(absl::StrCat(a.command, " needs --from and --to"));
   }
   if (!a.values.count("--csdb") && a.no_csdb && a.values.count("--scenario")) {
@@ -253,16 +264,8 @@ absl::Status ParseVia(const std::string& text, pb::Via* out) {
   return ParseWaypoint(text.substr(0, at), "--via", out->mutable_point());
 }
 
-absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
-  pb::PlanChargingRouteRequest req;
-  if (absl::Status s = ParseWaypoint(a.values.at("--from"), "--from", req.mutable_origin()); !s.ok()) return s;
-  if (absl::Status s = ParseWaypoint(a.values.at("--to"), "--to", req.mutable_destination()); !s.ok()) return s;
-  if (a.values.count("--depart") && a.values.at("--depart") != "now") {
-    absl::StatusOr<double> t = Number(a, "--depart");
-    if (!t.ok()) return t.status();
-    req.set_departure_time(*t);
-  }
-  pb::Vehicle* v = req.mutable_vehicle();
+// The vehicle flags plan and range share.
+absl::Status ParseVehicle(const Args& a, const char* command, pb::Vehicle* v) {
   if (a.values.count("--preset")) v->set_preset(a.values.at("--preset"));
   const std::pair<const char*, void (pb::Vehicle::*)(double)> numeric[] = {
       {"--battery", &pb::Vehicle::set_battery_kwh},
@@ -279,7 +282,59 @@ absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
     if (!x.ok()) return x.status();
     (v->*setter)(*x);
   }
-  if (!a.values.count("--preset") && !a.values.count("--battery")) return Usage("plan needs --battery or --preset");
+  if (!a.values.count("--preset") && !a.values.count("--battery"))
+    return Usage(absl::StrCat(command, " needs --battery or --preset"));
+  return absl::OkStatus();
+}
+
+absl::Status ParseStationFilter(const Args& a, pb::StationFilter* filter) {
+  if (a.values.count("--min-kw")) {
+    absl::StatusOr<double> kw = Number(a, "--min-kw");
+    if (!kw.ok()) return kw.status();
+    filter->set_min_power_kw(*kw);
+  }
+  for (const std::string& s : a.excluded) filter->add_exclude_stations(s);
+  return absl::OkStatus();
+}
+
+// A count flag (--max-stops, --sectors); the server checks its range.
+absl::StatusOr<uint32_t> Count(const Args& a, const std::string& flag) {
+  uint32_t n = 0;
+  if (!absl::SimpleAtoi(a.values.at(flag), &n)) {
+    return Usage(absl::StrCat(flag, " must be a count, got '", a.values.at(flag), "'"));
+  }
+  return n;
+}
+
+absl::StatusOr<pb::ComputeReachableRangeRequest> RangeRequest(const Args& a) {
+  pb::ComputeReachableRangeRequest req;
+  if (absl::Status s = ParseWaypoint(a.values.at("--from"), "--from", req.mutable_origin()); !s.ok()) return s;
+  if (absl::Status s = ParseVehicle(a, "range", req.mutable_vehicle()); !s.ok()) return s;
+  if (absl::Status s = ParseStationFilter(a, req.mutable_station_filter()); !s.ok()) return s;
+  if (a.values.count("--max-stops")) {
+    absl::StatusOr<uint32_t> n = Count(a, "--max-stops");
+    if (!n.ok()) return n.status();
+    req.set_max_charging_stops(*n);
+  }
+  if (a.values.count("--sectors")) {
+    absl::StatusOr<uint32_t> n = Count(a, "--sectors");
+    if (!n.ok()) return n.status();
+    req.set_outline_sectors(*n);
+  }
+  req.set_include_nodes(a.nodes);
+  return req;
+}
+
+absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
+  pb::PlanChargingRouteRequest req;
+  if (absl::Status s = ParseWaypoint(a.values.at("--from"), "--from", req.mutable_origin()); !s.ok()) return s;
+  if (absl::Status s = ParseWaypoint(a.values.at("--to"), "--to", req.mutable_destination()); !s.ok()) return s;
+  if (a.values.count("--depart") && a.values.at("--depart") != "now") {
+    absl::StatusOr<double> t = Number(a, "--depart");
+    if (!t.ok()) return t.status();
+    req.set_departure_time(*t);
+  }
+  if (absl::Status s = ParseVehicle(a, "plan", req.mutable_vehicle()); !s.ok()) return s;
   if (a.values.count("--strategy")) {
     absl::StatusOr<pb::Strategy> s = ParseStrategy(a.values.at("--strategy"));
     if (!s.ok()) return s.status();
@@ -297,12 +352,7 @@ absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
     if (!s.ok()) return s.status();
     req.set_stop_overhead_s(*s);
   }
-  if (a.values.count("--min-kw")) {
-    absl::StatusOr<double> kw = Number(a, "--min-kw");
-    if (!kw.ok()) return kw.status();
-    req.mutable_station_filter()->set_min_power_kw(*kw);
-  }
-  for (const std::string& s : a.excluded) req.mutable_station_filter()->add_exclude_stations(s);
+  if (absl::Status s = ParseStationFilter(a, req.mutable_station_filter()); !s.ok()) return s;
   for (const std::string& text : a.vias) {
     if (absl::Status s = ParseVia(text, req.add_vias()); !s.ok()) return s;
   }
@@ -374,6 +424,18 @@ void PrintPareto(const pb::ComputeParetoRoutesResponse& r) {
   std::printf("search %.1f ms (%s)\n", r.stats().search_ms(), r.stats().search().c_str());
 }
 
+void PrintRange(const pb::ComputeReachableRangeResponse& r, uint32_t max_stops) {
+  std::printf("from: %s\n", Snapped(r.origin()).c_str());
+  std::printf("reachable with up to %u charging stops: %llu nodes, %u stations (%u usable as stops)\n", max_stops,
+              static_cast<unsigned long long>(r.reachable_nodes()), r.reachable_stations(), r.stop_stations());
+  std::printf("farthest node: %.1f km (straight line)\n", r.max_distance_m() / 1000);
+  if (r.nodes_size() > 0 || r.nodes_truncated()) {
+    std::printf("nodes returned: %d%s\n", r.nodes_size(), r.nodes_truncated() ? " (truncated)" : "");
+  }
+  std::printf("search %.1f ms, %llu nodes settled\n", r.stats().search_ms(),
+              static_cast<unsigned long long>(r.stats().expanded()));
+}
+
 void PrintInfo(const pb::DatasetInfo& d) {
   std::printf("path: %s\nformat version: %u\nfingerprint: %s\nnodes: %llu\narcs: %llu\nstations: %u\n",
               d.path().c_str(), d.format_version(), d.fingerprint().c_str(), static_cast<unsigned long long>(d.nodes()),
@@ -393,6 +455,33 @@ void PrintInfo(const pb::DatasetInfo& d) {
     std::printf("%-14s %9.5f %9.5f node %-7u %2u points %6.1f kW\n", s.name().c_str(), s.location().lat(),
                 s.location().lng(), s.node(), s.charge_points(), s.max_power_kw());
   }
+}
+
+int RunRange(const Args& args, Flags& flags, pb::Router::Stub& stub, grpc::ClientContext& ctx,
+             const std::string& geojson) {
+  absl::StatusOr<pb::ComputeReachableRangeRequest> req = RangeRequest(args);
+  if (!req.ok()) return flags.UsageError(req.status().message());
+  pb::ComputeReachableRangeResponse resp;
+  if (grpc::Status s = stub.ComputeReachableRange(&ctx, *req, &resp); !s.ok()) return Failed(s);
+  if (args.json)
+    std::printf("%s\n", Json(resp).c_str());
+  else
+    PrintRange(resp, req->max_charging_stops());
+  if (!geojson.empty()) {
+    std::ofstream out(geojson);
+    out << R"({"type":"FeatureCollection","features":[)"
+        << "\n"
+        << resp.outline_geojson() << ",\n"
+        << absl::StrFormat(R"({"type":"Feature","geometry":{"type":"Point","coordinates":[%.7f,%.7f]},)"
+                           R"("properties":{"origin_node":%u}})",
+                           resp.origin().location().lng(), resp.origin().location().lat(), resp.origin().node())
+        << "\n]}\n";
+    if (!out) {
+      std::fprintf(stderr, "evr-query: cannot write '%s'\n", geojson.c_str());
+      return 1;
+    }
+  }
+  return 0;
 }
 
 int Run(int argc, char** argv) {
@@ -450,6 +539,7 @@ int Run(int argc, char** argv) {
     }
     return 0;
   }
+  if (args.command == "range") return RunRange(args, flags, *stub, ctx, geojson);
   absl::StatusOr<pb::PlanChargingRouteRequest> req = PlanRequest(args);
   if (!req.ok()) return flags.UsageError(req.status().message());
   pb::PlanChargingRouteResponse resp;

@@ -108,6 +108,12 @@ components:
     DatasetInfo:
       type: object
       description: evr.router.v1.DatasetInfo
+    ComputeReachableRangeRequest:
+      type: object
+      description: evr.router.v1.ComputeReachableRangeRequest
+    ComputeReachableRangeResponse:
+      type: object
+      description: evr.router.v1.ComputeReachableRangeResponse
     Message:
       type: object
       description: the evr.csdb.v1 message the operation names
@@ -201,6 +207,30 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/ComputeParetoRoutesResponse'}
+        default: {$ref: '#/components/responses/Error'}
+  /v1/range:
+    post:
+      x-evr-server: router
+      summary: Router.ComputeReachableRange
+      description: |
+        The nodes a car reaches from `origin` with its SOC, without charging or with up to
+        `max_charging_stops` (0..10) stops, and their outline as a GeoJSON Polygon Feature
+        (docs/router.md "Reachable range").
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/ComputeReachableRangeRequest'}
+            example:
+              origin: {location: {lat: 53.55, lng: 9.99}}
+              vehicle: {battery_kwh: 40, initial_soc: 0.8, reserve_soc: 0.1}
+              max_charging_stops: 1
+      responses:
+        '200':
+          description: the reachable nodes' counts and outline
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ComputeReachableRangeResponse'}
         default: {$ref: '#/components/responses/Error'}
   /v1/dataset:
     get:

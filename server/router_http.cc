@@ -46,6 +46,17 @@ HttpResponse Pareto(RouterStub& stub, const HttpRequest& req) {
       });
 }
 
+HttpResponse Range(RouterStub& stub, const HttpRequest& req) {
+  routerpb::ComputeReachableRangeRequest in;
+  if (absl::Status s = ParseJsonBody(req.body, &in); !s.ok()) {
+    return ErrorResponse(400, "INVALID_ARGUMENT", std::string(s.message()));
+  }
+  return CallUnary<routerpb::ComputeReachableRangeResponse>(
+      req, [&](grpc::ClientContext* ctx, routerpb::ComputeReachableRangeResponse* out) {
+        return stub.ComputeReachableRange(ctx, in, out);
+      });
+}
+
 HttpResponse Dataset(RouterStub& stub, const HttpRequest& req) {
   routerpb::GetDatasetInfoRequest in;
   const std::string stations = req.query("include_stations");
@@ -139,6 +150,7 @@ absl::Status AddRouterRoutes(HttpServer& http, std::shared_ptr<grpc::Channel> ch
   http.Handle("POST", "/v1/plan", [stub](const HttpRequest& r) { return Plan(*stub, r); });
   http.Handle("POST", "/v1/pareto", [stub](const HttpRequest& r) { return Pareto(*stub, r); });
   http.Handle("GET", "/v1/dataset", [stub](const HttpRequest& r) { return Dataset(*stub, r); });
+  http.Handle("POST", "/v1/range", [stub](const HttpRequest& r) { return Range(*stub, r); });
   // What the page cannot know by itself: where the CSDB's HTTP API is.
   http.Handle("GET", "/v1/map-config", [url = options.map_csdb_url](const HttpRequest&) {
     HttpResponse r;

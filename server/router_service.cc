@@ -18,7 +18,9 @@
 #include "router/model/vehicle.h"
 #include "router/network/network_summary.h"
 #include "router/planner/planner.h"
+#include "router/planner/reachable_range.h"
 #include "server/input_limits.h"
+#include "server/router_range.h"
 #include "server/router_trip.h"
 
 namespace evr::server {
@@ -768,6 +770,50 @@ void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingR
   FillStats(plan->stats, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
             oracle ? oracle->calls() : 0, resp->mutable_stats());
   call->Finish(grpc::Status::OK);
+}
+
+grpc::ServerUnaryReactor* RouterService::ComputeReachableRange(grpc::CallbackServerContext* ctx,
+                                                               const routerpb::ComputeReachableRangeRequest* req,
+                                                               routerpb::ComputeReachableRangeResponse* resp) {
+  Call* call = new Call(ctx);
+  const auto fail = [call](const absl::Status& s) {
+    call->Finish(ToGrpc(s));
+    return call;
+  };
+  absl::StatusOr<SnapBound> snap_m = SnapLimit(req->max_snap_distance_m(), call->interrupt());
+  if (!snap_m.ok()) return fail(snap_m.status());
+  absl::StatusOr<Resolved> from = Resolve(data_.network, snapper_, req->origin(), *snap_m, "origin");
+  if (!from.ok()) return fail(from.status());
+  if (absl::Status s = CheckRangeRequest(*req); !s.ok()) return fail(s);
+  absl::StatusOr<Vehicle> car = ToVehicle(req->vehicle(), energy_);
+  if (!car.ok()) return fail(car.status());
+  PlanRequest filtered;  // only for its station flags
+  if (absl::Status s = ApplyStationFilter(req->station_filter(), data_.network, &filtered); !s.ok()) return fail(s);
+  RangeRequest range{from->node, *std::move(car), req->max_charging_stops(), std::move(filtered.station_excluded)};
+  FillSnapped(*from, resp->mutable_origin());
+  const bool queued = Submit([this, call, req, resp, range = std::move(range)](Worker&) mutable {
+    CallInterrupt& interrupt = call->interrupt();
+    range.interrupt = &interrupt;
+    const auto start = std::chrono::steady_clock::now();
+    const absl::Status queued_too_long = interrupt.Check();
+    absl::StatusOr<RangeResult> result = queued_too_long.ok()
+                                             ? ::evr::ComputeReachableRange(data_.network, data_.level_caps, range)
+                                             : absl::StatusOr<RangeResult>(queued_too_long);
+    if (!result.ok()) {
+      const absl::StatusCode code = result.status().code();
+      if (code == absl::StatusCode::kDeadlineExceeded || code == absl::StatusCode::kCancelled) {
+        interrupted_.fetch_add(1, std::memory_order_relaxed);
+      }
+      call->Finish(ToGrpc(result.status()));
+      return;
+    }
+    FillRangeResponse(data_.network, *result, range.origin, *req, resp);
+    resp->mutable_stats()->set_search_ms(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    call->Finish(grpc::Status::OK);
+  });
+  if (!queued) call->Finish(Overloaded());
+  return call;
 }
 
 }  // namespace evr::server

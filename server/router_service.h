@@ -72,6 +72,10 @@ class RouterService final : public routerpb::Router::CallbackService {
                                               routerpb::PlanChargingRouteResponse* resp) override;
   grpc::ServerUnaryReactor* GetDatasetInfo(grpc::CallbackServerContext* ctx, const routerpb::GetDatasetInfoRequest* req,
                                            routerpb::DatasetInfo* resp) override;
+  // Issue #18's reachable range: resolved and checked here, searched on a worker.
+  grpc::ServerUnaryReactor* ComputeReachableRange(grpc::CallbackServerContext* ctx,
+                                                  const routerpb::ComputeReachableRangeRequest* req,
+                                                  routerpb::ComputeReachableRangeResponse* resp) override;
 
  private:
   class Call;

@@ -87,6 +87,10 @@ def check_router(router, query):
     check('plan with curl -d content type', st == 200, st)
     st, pareto, _ = call(router.base, 'POST', '/v1/pareto', {'origin': {'station': a}, 'destination': {'station': b}})
     check('pareto 200', st == 200 and len(pareto.get('routes', [])) >= 1, f'{st} {str(pareto)[:300]}')
+    st, reach, _ = call(router.base, 'POST', '/v1/range', {'origin': {'station': a},
+                                                          'vehicle': {'battery_kwh': 10, 'initial_soc': 0.3}})
+    check('range 200', st == 200 and int(reach.get('reachable_nodes', 0)) >= 1
+          and '"Polygon"' in reach.get('outline_geojson', ''), f'{st} {str(reach)[:300]}')
     st, net, _ = call(router.base, 'GET', '/v1/network?zoom=12')
     check('network', st == 200 and len(net.get('lines', [])) >= 4 and len(net['lines']) % 4 == 0, st)
     st, coarse, _ = call(router.base, 'GET', '/v1/network?zoom=8')

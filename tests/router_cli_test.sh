@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# End-to-end checks of router-server, csdb-server and evr-query as processes: plan, pareto and
-# info answer (tables and --json), --geojson writes a FeatureCollection, errors exit 1 with the
+# End-to-end checks of router-server, csdb-server and evr-query as processes: plan, pareto, range
+# and info answer (tables and --json), --geojson writes a FeatureCollection, errors exit 1 with the
 # gRPC status name, bad command lines exit 2, and SIGTERM stops the servers cleanly.
 # Usage: router_cli_test.sh ROUTER_SERVER CSDB_SERVER EVR_QUERY EVR_PREPARE
 set -uo pipefail
@@ -52,6 +52,12 @@ check "plan table has stops" 0 "stop stations/[0-9]+" -- "${q[@]}" plan --from 5
   --battery 40 --strategy min-charge --depart 1700000000
 check "pareto" 0 "Pareto-optimal routes" -- "${q[@]}" pareto --from 53.55,9.99 --to 48.14,11.58
 check "plan --geojson" 0 "" -- "${q[@]}" plan --from 53.55,9.99 --to 48.14,11.58 --battery 40 --geojson "$work/plan.geojson"
+check "range" 0 "^reachable with up to 1 charging stops: [0-9]+ nodes" -- "${q[@]}" range --from 53.55,9.99 \
+  --battery 40 --soc 0.8 --max-stops 1 --geojson "$work/range.geojson"
+check "range needs a battery" 2 "range needs --battery or --preset" -- "${q[@]}" range --from 53.55,9.99
+check "range takes no --to" 2 "no --to" -- "${q[@]}" range --from 53.55,9.99 --to 48.14,11.58 --battery 40
+check "range too many stops exits 1" 1 "INVALID_ARGUMENT: max_charging_stops" -- "${q[@]}" range --from 53.55,9.99 \
+  --battery 40 --max-stops 11
 
 json_ok() {  # json_ok NAME FILE: python parses it and it has the key
   if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert sys.argv[2] in d, d.keys()" "$2" "$3" 2>"$work/err"; then
@@ -67,6 +73,11 @@ json_ok "pareto --json" "$work/pareto.json" routes
 "${q[@]}" info --json >"$work/info.json" 2>&1
 json_ok "info --json" "$work/info.json" fingerprint
 json_ok "geojson" "$work/plan.geojson" features
+if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); t=[f['geometry']['type'] for f in d['features']]; assert t == ['Polygon', 'Point'], t" "$work/range.geojson"; then
+  passes=$((passes + 1))
+else
+  fail "range geojson has the outline and the origin"
+fi
 if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); t=[f['geometry']['type'] for f in d['features']]; assert 'LineString' in t and 'Point' in t" "$work/plan.geojson"; then
   passes=$((passes + 1))
 else

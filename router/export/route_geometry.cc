@@ -108,13 +108,15 @@ absl::StatusOr<std::vector<LatLon>> DecodePolyline(absl::string_view encoded, in
   return points;
 }
 
-std::string LineStringFeature(std::span<const LatLon> points,
-                              std::span<const std::pair<std::string, double>> properties) {
-  std::string out = R"({"type":"Feature","geometry":{"type":"LineString","coordinates":[)";
+namespace {
+
+std::string Feature(absl::string_view type, absl::string_view open, absl::string_view close,
+                    std::span<const LatLon> points, std::span<const std::pair<std::string, double>> properties) {
+  std::string out = absl::StrCat(R"({"type":"Feature","geometry":{"type":")", type, R"(","coordinates":)", open);
   for (size_t i = 0; i < points.size(); ++i) {
     absl::StrAppendFormat(&out, "%s[%.7f,%.7f]", i == 0 ? "" : ",", points[i].lon, points[i].lat);
   }
-  out += R"(]},"properties":{)";
+  absl::StrAppend(&out, close, R"(},"properties":{)");
   for (size_t i = 0; i < properties.size(); ++i) {
     const double v = properties[i].second;
     // JSON has no NaN or infinity.
@@ -123,6 +125,17 @@ std::string LineStringFeature(std::span<const LatLon> points,
   }
   out += "}}";
   return out;
+}
+
+}  // namespace
+
+std::string LineStringFeature(std::span<const LatLon> points,
+                              std::span<const std::pair<std::string, double>> properties) {
+  return Feature("LineString", "[", "]", points, properties);
+}
+
+std::string PolygonFeature(std::span<const LatLon> ring, std::span<const std::pair<std::string, double>> properties) {
+  return Feature("Polygon", "[[", "]]", ring, properties);
 }
 
 }  // namespace evr

@@ -43,6 +43,10 @@ absl::StatusOr<std::vector<LatLon>> DecodePolyline(absl::string_view encoded, in
 std::string LineStringFeature(std::span<const LatLon> points,
                               std::span<const std::pair<std::string, double>> properties);
 
+// The same with a Polygon of one ring (closed: the first point repeated at the end; RFC 7946 wants
+// the exterior ring counterclockwise), e.g. a reachable range's outline.
+std::string PolygonFeature(std::span<const LatLon> ring, std::span<const std::pair<std::string, double>> properties);
+
 }  // namespace evr
 
 #endif  // EVROUTE_ROUTER_EXPORT_ROUTE_GEOMETRY_H_

@@ -114,5 +114,14 @@ TEST_CASE("LineStringFeature: lon/lat order and properties", "[geometry]") {
   CHECK(f.rfind(R"({"type":"Feature")", 0) == 0);
 }
 
+TEST_CASE("PolygonFeature: one ring in lon/lat order, as RFC 7946 nests it", "[geometry]") {
+  const std::vector<LatLon> ring = {{49.0, 8.0}, {49.0, 8.1}, {49.1, 8.0}, {49.0, 8.0}};
+  const std::vector<std::pair<std::string, double>> props = {{"reachable_nodes", 3}};
+  const std::string f = PolygonFeature(ring, props);
+  CHECK(f == R"({"type":"Feature","geometry":{"type":"Polygon","coordinates":[[[8.0000000,49.0000000],)"
+             R"([8.1000000,49.0000000],[8.0000000,49.1000000],[8.0000000,49.0000000]]]},)"
+             R"("properties":{"reachable_nodes":3}})");
+}
+
 }  // namespace
 }  // namespace evr

@@ -15,6 +15,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -37,11 +38,14 @@ constexpr char kUsage[] = R"(usage:
       [--statistics] [--json] [--geojson FILE]
       [--end-soc X] [--min-arrival-soc X] [--min-charger-arrival-soc X] [--stop-overhead-s S]
       [--aux-power-kw KW] [--consumption-factor F] [--via WAYPOINT[@DWELL_S] ...] [--alternatives N]
+      [--connectors TYPE,...] [--max-ac-kw KW] [--max-dc-kw KW]
   evr-query [--router ADDR] pareto --from WAYPOINT --to WAYPOINT [--budget KWH] [--epsilon E]
       [--costs-only] [--json] [--geojson FILE]
   evr-query [--router ADDR] info [--stations] [--json]
 
 WAYPOINT is LAT,LNG (snapped to the nearest road within 5 km), stations/N or nodes/N.
+TYPE is a connector: type2, ccs, chademo, tesla, schuko, type1, cee or other (default: the
+preset's, else every charge point fits).
 --router defaults to 127.0.0.1:50051, --deadline-ms to 60000. Waits come from the router's
 --csdb unless --csdb names another or --no-csdb turns them off; without --csdb, a CSDB that
 cannot be reached gives zero waits (flagged), with --csdb it is an error unless --waits-fallback.
@@ -83,6 +87,9 @@ void AddFlags(Flags& flags, Args& a) {
                                            {"--stop-overhead-s", "S", "seconds added to every stop"},
                                            {"--aux-power-kw", "KW", "auxiliary power (heating, A/C)"},
                                            {"--consumption-factor", "F", "factor on B(v) energy"},
+                                           {"--connectors", "TYPE,...", "connectors the car takes"},
+                                           {"--max-ac-kw", "KW", "the car's cap on AC points"},
+                                           {"--max-dc-kw", "KW", "the car's cap on DC points"},
                                            {"--alternatives", "N", "further plans with other stations"},
                                            {"--strategy", "NAME", "charging strategy"},
                                            {"--min-kw", "KW", "slowest station to use"},
@@ -272,12 +279,26 @@ absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
       {"--min-arrival-soc", &pb::Vehicle::set_min_arrival_soc},
       {"--min-charger-arrival-soc", &pb::Vehicle::set_min_charger_arrival_soc},
       {"--aux-power-kw", &pb::Vehicle::set_aux_power_kw},
-      {"--consumption-factor", &pb::Vehicle::set_consumption_factor}};
+      {"--consumption-factor", &pb::Vehicle::set_consumption_factor},
+      {"--max-ac-kw", &pb::Vehicle::set_max_ac_kw},
+      {"--max-dc-kw", &pb::Vehicle::set_max_dc_kw}};
   for (const auto& [flag, setter] : numeric) {
     if (!a.values.count(flag)) continue;
     absl::StatusOr<double> x = Number(a, flag);
     if (!x.ok()) return x.status();
     (v->*setter)(*x);
+  }
+  if (a.values.count("--connectors")) {
+    for (absl::string_view name : absl::StrSplit(a.values.at("--connectors"), ',', absl::SkipWhitespace())) {
+      pb::Connector c = pb::CONNECTOR_UNSPECIFIED;
+      if (!pb::Connector_Parse(absl::StrCat("CONNECTOR_", absl::AsciiStrToUpper(absl::StripAsciiWhitespace(name))),
+                               &c) ||
+          c == pb::CONNECTOR_UNSPECIFIED) {
+        return Usage(absl::StrCat("--connectors: unknown connector '", name,
+                                  "' (type2, ccs, chademo, tesla, schuko, type1, cee, other)"));
+      }
+      v->add_connectors(c);
+    }
   }
   if (!a.values.count("--preset") && !a.values.count("--battery")) return Usage("plan needs --battery or --preset");
   if (a.values.count("--strategy")) {
@@ -332,10 +353,13 @@ void PrintPlan(const pb::PlanChargingRouteResponse& r) {
                     Clock(s.arrival_time()).c_str(), Duration(s.dwell_s()).c_str());
         if (s.charge_s() == 0) continue;
       }
-      std::printf("  stop %-14s %5.0f kW x%-2u arrive %s  wait %s  charge %s  SOC %.2f -> %.2f (+%.1f kWh)\n",
+      std::printf("  stop %-14s %5.0f kW x%-2u arrive %s  wait %s  charge %s  SOC %.2f -> %.2f (+%.1f kWh)%s\n",
                   s.station().c_str(), s.max_power_kw(), s.charge_points(), Clock(s.arrival_time()).c_str(),
                   Duration(s.expected_wait_s()).c_str(), Duration(s.charge_s()).c_str(), s.soc_in(), s.soc_out(),
-                  s.energy_kwh());
+                  s.energy_kwh(),
+                  s.charge_power_kw() != s.max_power_kw()
+                      ? absl::StrFormat("  at %.1f kW (fitting point)", s.charge_power_kw()).c_str()
+                      : "");
     }
   }
   const pb::PlanTotals& t = r.totals();
@@ -389,9 +413,21 @@ void PrintInfo(const pb::DatasetInfo& d) {
               d.has_station_trees() ? "yes" : "no", d.has_station_table() ? "yes" : "no",
               d.has_station_pairs() ? "yes" : "no");
   std::printf("station sets budget: %.1f kWh\nvehicle presets: %s\n", d.station_sets_budget_kwh(), presets.c_str());
+  std::printf("plugs: %s\n", d.has_plugs() ? "yes" : "no");
   for (const pb::StationInfo& s : d.station_list()) {
-    std::printf("%-14s %9.5f %9.5f node %-7u %2u points %6.1f kW\n", s.name().c_str(), s.location().lat(),
-                s.location().lng(), s.node(), s.charge_points(), s.max_power_kw());
+    std::string plugs;
+    for (const pb::ChargePointGroup& g : s.plugs()) {
+      if (g.connectors().empty() && s.plugs_size() == 1) break;  // nothing known beyond the totals
+      std::string names;
+      for (int c : g.connectors()) {
+        absl::StrAppend(&names, names.empty() ? "" : "+",
+                        absl::AsciiStrToLower(pb::Connector_Name(static_cast<pb::Connector>(c)).substr(10)));
+      }
+      absl::StrAppend(&plugs, plugs.empty() ? "  " : ", ", names.empty() ? "any" : names, " ",
+                      absl::StrFormat("%.1f", g.power_kw()), " kW x", g.points());
+    }
+    std::printf("%-14s %9.5f %9.5f node %-7u %2u points %6.1f kW%s\n", s.name().c_str(), s.location().lat(),
+                s.location().lng(), s.node(), s.charge_points(), s.max_power_kw(), plugs.c_str());
   }
 }
 

@@ -19,6 +19,7 @@
 #include "router/network/network_summary.h"
 #include "router/planner/planner.h"
 #include "server/input_limits.h"
+#include "server/router_plugs.h"
 #include "server/router_trip.h"
 
 namespace evr::server {
@@ -249,6 +250,7 @@ absl::StatusOr<Vehicle> ToVehicle(const routerpb::Vehicle& v, const PaperEnergyM
   if (v.has_aux_power_kw()) car.aux_power_kw = v.aux_power_kw();
   if (v.has_consumption_factor()) car.consumption_factor = v.consumption_factor();
   if (v.has_max_charge_kw()) car.max_charge_kw = v.max_charge_kw();
+  if (absl::Status s = ApplyVehiclePlugs(v, &car); !s.ok()) return s;
   switch (v.protocol()) {
     case routerpb::CHARGING_PROTOCOL_UNSPECIFIED:
     case routerpb::CHARGING_PROTOCOL_CP_CV:
@@ -393,6 +395,7 @@ void FillStops(const RoadNetworkView& n, const Plan& plan, const Vehicle& car, O
     out->set_energy_kwh(car.KwhOfSoc(stop_at.soc_out - stop_at.soc_in));
     out->set_departure_time(stop_at.departure_s);
     out->set_overhead_s(stop_at.overhead_s);
+    out->set_charge_power_kw(stop_at.power_kw);
   }
 }
 
@@ -491,7 +494,9 @@ RouterService::RouterService(const DataSet& dataset, const RoutingData& data, Op
     st->set_charge_points(net.station_points[s]);
     st->set_max_power_kw(static_cast<double>(net.station_max_kw[s]));
     st->set_snap_distance_m(static_cast<double>(net.station_snap_m[s]));
+    FillStationPlugs(net, s, st);
   }
+  info_.set_has_plugs(net.has_plugs());
   int threads = options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, threads);
   distances_ = StationDistances::Build(data_, threads);

@@ -12,6 +12,38 @@
 namespace evr {
 namespace {
 
+// The station's points by kind as plug groups, equal kinds merged (in order of first
+// appearance); points a source leaves untyped take any connector at the station's power.
+void AddPlugGroups(const StationInput& in, RoadNetwork& n) {
+  if (n.station_first_plug.empty()) n.station_first_plug.push_back(0);
+  const size_t first = n.plug_connectors.size();
+  uint32_t typed = 0;
+  auto add = [&](ConnectorMask connectors, float kw, uint32_t count) {
+    if (count == 0) return;
+    for (size_t g = first; g < n.plug_connectors.size(); ++g) {
+      if (n.plug_connectors[g] == connectors && n.plug_kw[g] == kw) {
+        n.plug_points[g] += count;
+        return;
+      }
+    }
+    n.plug_connectors.push_back(connectors);
+    n.plug_kw.push_back(kw);
+    n.plug_points.push_back(count);
+  };
+  const float max_kw = static_cast<float>(in.max_kw);
+  for (const ChargePointInput& p : in.plugs) {
+    const uint32_t count = std::min(p.count, in.points - typed);
+    add(p.connectors, std::min(static_cast<float>(p.kw), max_kw), count);
+    typed += count;
+  }
+  add(kAnyConnector, max_kw, in.points - typed);
+  n.station_first_plug.push_back(static_cast<uint32_t>(n.plug_connectors.size()));
+}
+
+}  // namespace
+
+namespace {
+
 // Interleaved bits of quantised lat/lon: numbering nodes along a Z-curve keeps neighbours close
 // in memory, which every search over the CSR arrays profits from.
 uint64_t MortonKey(LatLon p) {
@@ -95,6 +127,7 @@ RoadNetwork Finalize(const internal::WorkGraph& g, const std::vector<StationInpu
     n.station_source_id.Add(in.source_id);
     n.station_name.Add(in.name);
     n.station_operator.Add(in.operator_name);
+    AddPlugGroups(in, n);
   }
   return n;
 }

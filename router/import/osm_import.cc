@@ -4,6 +4,10 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -19,6 +23,7 @@
 #include "osmium/memory/buffer.hpp"
 #include "osmium/osm.hpp"
 #include "osmium/visitor.hpp"
+#include "router/base/connectors.h"
 #include "router/network/road_network.h"
 
 namespace evr {
@@ -174,6 +179,53 @@ void OsmImporter::AddWay(const osmium::Way& way) {
   }
 }
 
+namespace {
+
+// The station's points by socket type (issue #18 "Plugs"): "socket:TYPE=N" counts N points
+// (a value that is no count, or only "socket:TYPE:output", counts 1), each at its
+// "socket:TYPE:output", else the station's power, else the type's default (OsmSocketDefaultKw),
+// which then also is the station's power when it had none. When the sockets outnumber the points
+// (one charger with several cables), every point takes all of the types at the best power.
+template <typename Power>
+void AddOsmPlugs(const osmium::TagList& tags, const Power& power, StationInput& s) {
+  std::vector<std::pair<std::string, ChargePointInput>> sockets;  // by type, in tag order
+  for (const osmium::Tag& tag : tags) {
+    absl::string_view key = tag.key();
+    if (!absl::ConsumePrefix(&key, "socket:")) continue;
+    const bool output = absl::ConsumeSuffix(&key, ":output");
+    const std::string_view type(key.data(), key.size());
+    const std::optional<Connector> connector = OsmSocketConnector(type);
+    if (!connector) continue;
+    auto it = std::find_if(sockets.begin(), sockets.end(), [&](const auto& e) { return e.first == type; });
+    if (it == sockets.end()) {
+      sockets.push_back({std::string(type), ChargePointInput{*connector, 0, 1}});
+      it = sockets.end() - 1;
+    }
+    if (output) {
+      it->second.kw = power(tag.value());
+    } else if (uint32_t n = 0; absl::SimpleAtoi(tag.value(), &n) && n >= 1 && n <= kMaxStationPoints) {
+      it->second.count = n;
+    }
+  }
+  uint64_t total = 0;
+  double best = 0;
+  for (auto& [type, p] : sockets) {
+    if (p.kw == 0) p.kw = s.max_kw > 0 ? s.max_kw : OsmSocketDefaultKw(type);
+    total += p.count;
+    best = std::max(best, p.kw);
+  }
+  s.max_kw = std::max(s.max_kw, best);
+  if (total <= s.points) {
+    for (const auto& [type, p] : sockets) s.plugs.push_back(p);
+    return;
+  }
+  ChargePointInput all{kAnyConnector, s.max_kw, s.points};
+  for (const auto& [type, p] : sockets) all.connectors |= p.connectors;
+  s.plugs.push_back(all);
+}
+
+}  // namespace
+
 void OsmImporter::AddStation(const osmium::OSMObject& object, double lat, double lon) {
   const bool is_way = object.type() == osmium::item_type::way;
   if (!stations_seen_.insert(is_way ? -object.id() : object.id()).second) return;
@@ -211,6 +263,7 @@ void OsmImporter::AddStation(const osmium::OSMObject& object, double lat, double
   if (s.max_kw == 0) {
     if (const char* output = tags.get_value_by_key("charging_station:output")) s.max_kw = power(output);
   }
+  AddOsmPlugs(tags, power, s);
   if (s.max_kw < station_filter_.min_kw) {
     ++stations_->rows_filtered;
     return;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "router/base/connectors.h"
 #include "router/base/geo.h"
 #include "router/import/import_issues.h"
 #include "router/network/road_class.h"
@@ -56,6 +57,13 @@ struct RoadInput {
   }
 };
 
+// Charge points of one kind at a station: their connectors (kAnyConnector: unknown) and power.
+struct ChargePointInput {
+  ConnectorMask connectors = kAnyConnector;
+  double kw = 0;
+  uint32_t count = 1;
+};
+
 // A charging station as read from a source, before it is attached to the network.
 struct StationInput {
   std::string source_id;  // e.g. "bnetza:1234" (row), "osm:n5678", or the id column of our CSV
@@ -64,6 +72,9 @@ struct StationInput {
   LatLon position;
   uint32_t points = 1;
   double max_kw = 0;
+  // Its points by kind, `points` in all when the source tells them; empty: every point takes any
+  // connector at max_kw (the paper's model), as for a source without connector data.
+  std::vector<ChargePointInput> plugs{};
 };
 
 }  // namespace evr

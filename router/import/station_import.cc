@@ -17,6 +17,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "router/base/connectors.h"
 #include "router/base/csv.h"
 #include "router/network/road_network.h"
 
@@ -93,10 +95,11 @@ struct BnetzaColumns {
   size_t lon = 0;
   size_t type = 0;
   size_t points = 0;
-  std::vector<size_t> point_kw;         // P1..P4 [kW], those present
-  std::optional<size_t> connection_kw;  // "Anschlussleistung": the fallback power
-  std::optional<size_t> place;          // "Ort" (2022) or "Postleitzahl Ort" (2019)
-  std::optional<size_t> commissioned;   // "Inbetriebnahmedatum"
+  std::vector<size_t> point_kw;                    // P1..P4 [kW], those present
+  std::vector<std::optional<size_t>> point_types;  // Steckertypen1..4, beside point_kw's
+  std::optional<size_t> connection_kw;             // "Anschlussleistung": the fallback power
+  std::optional<size_t> place;                     // "Ort" (2022) or "Postleitzahl Ort" (2019)
+  std::optional<size_t> commissioned;              // "Inbetriebnahmedatum"
 };
 
 absl::StatusOr<BnetzaColumns> FindBnetzaColumns(const std::vector<std::string>& header) {
@@ -117,6 +120,7 @@ absl::StatusOr<BnetzaColumns> FindBnetzaColumns(const std::vector<std::string>& 
   for (int k = 1; k <= 4; ++k) {
     if (std::optional<size_t> i = FindCsvColumnByPrefix(header, Cat("P", k, " [kW]"))) {
       c.point_kw.push_back(*i);
+      c.point_types.push_back(FindCsvColumn(header, Cat("Steckertypen", k)));
     }
   }
   c.connection_kw = FindCsvColumnByPrefix(header, "Anschlussleistung");
@@ -183,6 +187,30 @@ double ReadRowKw(const std::vector<std::string>& fields, const std::vector<std::
   return best.value_or(0);
 }
 
+// The row's charge points by kind: point k has the connectors of "Steckertypen<k>" and the power
+// P<k> (the row's power when that cell is empty or bad; ReadRowKw reported it). The register
+// gives each point its own columns, so a row has `points` of them; a row listing more types
+// than points merges the extra ones into its last point, and points beyond the typed columns
+// (more than four, or untyped) are left to take any connector (AddPlugGroups).
+std::vector<ChargePointInput> RowPlugs(const std::vector<std::string>& fields, const BnetzaColumns& c, uint32_t points,
+                                       double row_kw) {
+  std::vector<ChargePointInput> plugs;
+  for (size_t k = 0; k < c.point_kw.size(); ++k) {
+    const ConnectorMask connectors = c.point_types[k] ? ParseBnetzaConnectors(fields[*c.point_types[k]]) : 0;
+    const CsvNumber n = ParseCsvNumber(fields[c.point_kw[k]]);
+    const bool has_kw = n.error == nullptr && n.value > 0 && n.value <= kMaxStationKw;
+    if (connectors == kAnyConnector && !has_kw) continue;  // an unused point column
+    const double kw = has_kw ? n.value : row_kw;
+    if (plugs.size() == points) {
+      plugs.back().connectors |= connectors;
+      plugs.back().kw = std::max(plugs.back().kw, kw);
+    } else {
+      plugs.push_back({connectors, kw, 1});
+    }
+  }
+  return plugs;
+}
+
 // After grouping, because a site is chosen for its best charger; its slower points still count.
 void DropBelowMinKw(double min_kw, const std::vector<int64_t>& rows_per_station, StationImport& out) {
   size_t kept = 0;
@@ -195,6 +223,43 @@ void DropBelowMinKw(double min_kw, const std::vector<int64_t>& rows_per_station,
     ++kept;
   }
   out.stations.resize(kept);
+}
+
+// Our CSV's optional "plugs" cell: groups "TYPES[:KW[:COUNT]]" separated by ';', TYPES being
+// connector names joined by '+' ("ccs+chademo:50:2;type2:22:4"). KW defaults to the row's kw
+// and may not exceed it; COUNT to 1. The counts may not exceed the row's points; the rest take
+// any connector. The reason when the cell is bad, else nullopt.
+std::optional<std::string> ParsePlugsCell(std::string_view cell, uint32_t points, double row_kw,
+                                          std::vector<ChargePointInput>& plugs) {
+  auto view = [](absl::string_view s) { return std::string_view(s.data(), s.size()); };
+  uint32_t total = 0;
+  for (absl::string_view group : absl::StrSplit(Piece(TrimCsvField(cell)), ';', absl::SkipWhitespace())) {
+    const std::vector<absl::string_view> parts = absl::StrSplit(group, ':');
+    if (parts.size() > 3) return Cat("plugs group '", group, "' is not TYPES[:KW[:COUNT]]");
+    ChargePointInput p{0, row_kw, 1};
+    for (absl::string_view name : absl::StrSplit(parts[0], '+')) {
+      const std::optional<Connector> c = ParseConnectorName(view(name));
+      if (!c) {
+        return Cat("plugs: unknown connector '", TrimCsvField(view(name)),
+                   "' (known: type2, ccs, chademo, tesla, schuko, type1, cee, other)");
+      }
+      p.connectors |= *c;
+    }
+    if (parts.size() >= 2) {
+      const CsvNumber kw = ParseCsvNumber(view(parts[1]));
+      if (kw.error != nullptr || !(kw.value > 0 && kw.value <= row_kw)) {
+        return Cat("plugs group '", group, "': kW is not in (0, ", row_kw, "] (the row's kw)");
+      }
+      p.kw = kw.value;
+    }
+    if (parts.size() == 3 && (!absl::SimpleAtoi(Piece(TrimCsvField(view(parts[2]))), &p.count) || p.count < 1)) {
+      return Cat("plugs group '", group, "': count is not an integer >= 1");
+    }
+    total += std::min(p.count, kMaxStationPoints + 1);
+    if (total > points) return Cat("plugs: more points (", total, ") than the row has (", points, ")");
+    plugs.push_back(p);
+  }
+  return std::nullopt;
 }
 
 // Our format is recognised by its coordinate columns; the rest is checked on import, so that a
@@ -311,6 +376,12 @@ absl::StatusOr<StationImport> ImportBnetzaCsv(std::string_view csv_text, const S
                  " charge points; the row is left out"));
       continue;
     }
+    const std::vector<ChargePointInput> plugs = RowPlugs(f, c, points, kw);
+    // The row's untyped points stay "any" at the row's power, not at the site's best.
+    uint32_t typed = 0;
+    for (const ChargePointInput& p : plugs) typed += p.count;
+    s.plugs.insert(s.plugs.end(), plugs.begin(), plugs.end());
+    if (typed < points) s.plugs.push_back({kAnyConnector, kw, points - typed});
     s.points += points;
     s.max_kw = std::max(s.max_kw, kw);
     ++rows_per_station[it->second];
@@ -370,6 +441,7 @@ absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text, const 
                                           " (header must have \"", kOurHeader, "\", in any order)"));
   }
 
+  const std::optional<size_t> plugs_column = FindCsvColumn(header, "plugs");
   StationImport out;
   // Ids identify stations across data sets, so a repeated one is an error, not a second station.
   absl::flat_hash_map<std::string, int64_t> line_of_id;
@@ -406,12 +478,20 @@ absl::StatusOr<StationImport> ImportStationCsv(std::string_view csv_text, const 
       reject(Describe("kw", f[index[kKw]], kw.error ? kw.error : Cat("is not in (0, ", kMaxStationKw, "]").c_str()));
       continue;
     }
+    std::vector<ChargePointInput> plugs;
+    if (plugs_column) {
+      if (std::optional<std::string> why = ParsePlugsCell(f[*plugs_column], points, kw.value, plugs)) {
+        reject(*why);
+        continue;
+      }
+    }
     const auto [it, inserted] = line_of_id.try_emplace(std::string(id), record.line);
     if (!inserted) {
       reject(Cat("id '", id, "' already used on line ", it->second));
       continue;
     }
     StationInput& s = out.stations.emplace_back();
+    s.plugs = std::move(plugs);
     s.source_id = std::string(id);
     s.name = std::string(TrimCsvField(f[index[kName]]));
     s.position = position;

@@ -1,5 +1,6 @@
 #include "router/model/vehicle.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/ascii.h"
@@ -14,10 +15,14 @@ namespace {
 // assumptions are listed in docs/models.md (manufacturer data and published charge curves).
 const std::vector<VehiclePreset>& Catalogue() {
   static const std::vector<VehiclePreset> presets = {
-      {"renault-zoe-ze40", "Renault ZOE Z.E. 40 (R110): 41 kWh, 22 kW AC (Chameleon charger, no DC)", 41.0, 22.0},
-      {"renault-zoe-ze50", "Renault ZOE Z.E. 50 (R135, CCS option): 52 kWh, 46 kW DC", 52.0, 46.0},
-      {"tesla-model-s-85", "Tesla Model S 85: 85 kWh, 120 kW Supercharger", 85.0, 120.0},
-      {"nissan-leaf-40", "Nissan Leaf ZE1: 39 kWh usable, 46 kW CHAdeMO (50 kW nominal)", 39.0, 46.0},
+      {"renault-zoe-ze40", "Renault ZOE Z.E. 40 (R110): 41 kWh, 22 kW AC (Chameleon charger, no DC)", 41.0, 22.0,
+       kConnectorType2, 22.0},
+      {"renault-zoe-ze50", "Renault ZOE Z.E. 50 (R135, CCS option): 52 kWh, 46 kW DC", 52.0, 46.0,
+       kConnectorType2 | kConnectorCcs, 22.0, 46.0},
+      {"tesla-model-s-85", "Tesla Model S 85: 85 kWh, 120 kW Supercharger", 85.0, 120.0,
+       kConnectorTesla | kConnectorType2, 11.0, 120.0},
+      {"nissan-leaf-40", "Nissan Leaf ZE1: 39 kWh usable, 46 kW CHAdeMO (50 kW nominal)", 39.0, 46.0,
+       kConnectorChademo | kConnectorType2, 6.6, 46.0},
       {"generic-20kwh", "the paper's experiment car: 20 kWh, no power cap of its own", 20.0, Vehicle::kUncappedKw},
       {"generic-30kwh", "the paper's experiment car: 30 kWh, no power cap of its own", 30.0, Vehicle::kUncappedKw},
       {"generic-40kwh", "the paper's experiment car: 40 kWh, no power cap of its own", 40.0, Vehicle::kUncappedKw},
@@ -80,6 +85,10 @@ absl::Status ValidateVehicle(const Vehicle& v) {
   if (!std::isfinite(v.consumption_factor) || v.consumption_factor <= 0) {
     return Bad(v, "consumption_factor", v.consumption_factor, "a finite number > 0");
   }
+  if (std::isnan(v.max_ac_kw) || v.max_ac_kw <= 0)
+    return Bad(v, "max_ac_kw", v.max_ac_kw, "> 0 (kW; infinity for no cap)");
+  if (std::isnan(v.max_dc_kw) || v.max_dc_kw <= 0)
+    return Bad(v, "max_dc_kw", v.max_dc_kw, "> 0 (kW; infinity for no cap)");
   const PaperEnergyModel::Coefficients& c = v.energy_model.coefficients();
   if (!std::isfinite(c.constant_kwh_per_km) || c.constant_kwh_per_km < 0) {
     return Bad(v, "energy constant_kwh_per_km", c.constant_kwh_per_km, "a finite number >= 0");
@@ -100,6 +109,21 @@ uint64_t Vehicle::AdjustedEnergyMwh(uint64_t energy_mwh, uint64_t time_ms) const
   // Beyond 2^62 mWh nothing fits any battery; saturate rather than overflow.
   if (!(mwh < 0x1p62)) return uint64_t{1} << 62;
   return static_cast<uint64_t>(std::llround(mwh));
+}
+
+double Vehicle::PointKw(ConnectorMask point_connectors, double point_kw) const {
+  if (!ConnectorsFit(connectors, point_connectors)) return -1;
+  // The connectors the car would plug into: the point's that it takes (all when either is "any").
+  const ConnectorMask used = connectors == kAnyConnector         ? point_connectors
+                             : point_connectors == kAnyConnector ? kAnyConnector
+                                                                 : ConnectorMask(connectors & point_connectors);
+  double cap = std::max(max_ac_kw, max_dc_kw);
+  if (used != kAnyConnector) {
+    cap = 0;
+    if ((used & kDcConnectors) != 0) cap = std::max(cap, max_dc_kw);
+    if ((used & ~kDcConnectors & 0xff) != 0) cap = std::max(cap, max_ac_kw);
+  }
+  return std::min(point_kw, cap);
 }
 
 uint64_t Vehicle::RawBudgetMwh(uint64_t budget_mwh) const {
@@ -125,6 +149,9 @@ absl::StatusOr<Vehicle> VehicleFromPreset(absl::string_view name) {
       v.name = p.name;
       v.battery_kwh = p.battery_kwh;
       v.max_charge_kw = p.max_charge_kw;
+      v.connectors = p.connectors;
+      v.max_ac_kw = p.max_ac_kw;
+      v.max_dc_kw = p.max_dc_kw;
       return v;
     }
   }

@@ -10,6 +10,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "router/base/connectors.h"
 #include "router/model/energy_model.h"
 
 namespace evr {
@@ -56,6 +57,14 @@ struct Vehicle {
   // (1, 0 kW) are the paper's model exactly.
   double aux_power_kw = 0.0;
   double consumption_factor = 1.0;
+  // The connectors the car takes (issue #18 "Plugs"); kAnyConnector (default): every charge
+  // point, the paper's model. A station is a stop only if one of its points fits.
+  ConnectorMask connectors = kAnyConnector;
+  // Caps in kW on the power of an AC point (Type 2, Type 1, Schuko, CEE, other) and of a DC
+  // point (CCS, CHAdeMO, Tesla), on top of max_charge_kw; +infinity (default): none. A point
+  // whose connectors are unknown gets the larger of the two.
+  double max_ac_kw = kUncappedKw;
+  double max_dc_kw = kUncappedKw;
 
   const EnergyModel& energy() const { return energy_model; }
   // Energy <-> SOC for this battery (no charging or driving losses beyond the models).
@@ -69,6 +78,14 @@ struct Vehicle {
   }
   // True when aux_power_kw or consumption_factor change B(v)'s energies.
   bool HasConsumptionExtras() const { return aux_power_kw != 0.0 || consumption_factor != 1.0; }
+  // True when every charge point fits at its own power: no connectors listed and no AC/DC caps
+  // (the paper's model; the planner then uses each station's max_kw as before).
+  bool TakesEveryPoint() const {
+    return connectors == kAnyConnector && max_ac_kw == kUncappedKw && max_dc_kw == kUncappedKw;
+  }
+  // The power (kW, before max_charge_kw) the car charges at on a point with `point_connectors`
+  // of `point_kw`, or a negative number when the point does not fit.
+  double PointKw(ConnectorMask point_connectors, double point_kw) const;
   // A route's energy in mWh with the extras: consumption_factor * energy + aux_power_kw * time,
   // rounded to the nearest mWh (1 kW for 1 ms is 1/3.6 mWh). Monotone in both arguments.
   uint64_t AdjustedEnergyMwh(uint64_t energy_mwh, uint64_t time_ms) const;
@@ -81,8 +98,8 @@ struct Vehicle {
 // max_charge_kw NaN or <= 0; initial_soc or reserve_soc outside [0, 1] or NaN; reserve_soc >= 1
 // or >= end_soc; end_soc not in (0, 1) (SOC 1 is never reached in the CV phase); min_arrival_soc
 // or min_charger_arrival_soc outside [0, 1] or NaN; aux_power_kw not finite or < 0;
-// consumption_factor not finite or <= 0; an energy coefficient NaN, infinite or negative, or
-// drag_divisor <= 0.
+// consumption_factor not finite or <= 0; max_ac_kw or max_dc_kw NaN or <= 0; an energy coefficient NaN, infinite or
+// negative, or drag_divisor <= 0.
 absl::Status ValidateVehicle(const Vehicle& vehicle);
 
 // The built-in catalogue. Each preset uses the paper's B(v) (fitted to a Renault ZOE and a Tesla
@@ -92,6 +109,9 @@ struct VehiclePreset {
   const char* description;
   double battery_kwh;
   double max_charge_kw;  // kUncappedKw for the paper's generic cars
+  ConnectorMask connectors = kAnyConnector;
+  double max_ac_kw = Vehicle::kUncappedKw;
+  double max_dc_kw = Vehicle::kUncappedKw;
 };
 const std::vector<VehiclePreset>& VehiclePresets();
 std::vector<std::string> VehiclePresetNames();

@@ -38,6 +38,13 @@ NetworkFigures ComputeFigures(const RoadNetworkView& n) {
     ++f.stations_by_power[bin];
     f.max_snap_m = std::max(f.max_snap_m, static_cast<double>(n.station_snap_m[s]));
   }
+  for (size_t g = 0; g < n.plug_connectors.size(); ++g) {
+    const ConnectorMask c = n.plug_connectors[g];
+    if (c == kAnyConnector) f.points_by_connector[kConnectorTypeCount] += n.plug_points[g];
+    for (int bit = 0; bit < kConnectorTypeCount; ++bit) {
+      if ((c & (1 << bit)) != 0) f.points_by_connector[static_cast<size_t>(bit)] += n.plug_points[g];
+    }
+  }
   return f;
 }
 
@@ -60,6 +67,11 @@ std::string FormatFigures(const NetworkFigures& f) {
                         f.stations_by_power[0], f.stations_by_power[1], f.stations_by_power[2], f.stations_by_power[3],
                         f.stations_by_power[4]);
   if (f.stations > 0) absl::StrAppendFormat(&out, "station max snap m: %.0f\n", f.max_snap_m);
+  for (int bit = 0; bit <= kConnectorTypeCount; ++bit) {
+    const uint64_t points = f.points_by_connector[static_cast<size_t>(bit)];
+    const char* name = bit < kConnectorTypeCount ? ConnectorName(static_cast<Connector>(1 << bit)) : "unknown";
+    if (points > 0) absl::StrAppendFormat(&out, "charge points %s: %u\n", name, points);
+  }
   return out;
 }
 

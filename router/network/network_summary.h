@@ -21,6 +21,9 @@ struct NetworkFigures {
   uint64_t charge_points = 0;
   std::array<uint32_t, 5> stations_by_power{};  // <50, 50-99, 100-149, 150-299, >=300 kW
   double max_snap_m = 0;
+  // Charge points with each connector (a point with several counts for each; "any": unknown),
+  // by Connector bit and then unknown; all zero without plug sections.
+  std::array<uint64_t, kConnectorTypeCount + 1> points_by_connector{};
   LatLon min_corner{90, 180};
   LatLon max_corner{-90, -180};
 };

@@ -40,7 +40,20 @@ RoadNetworkView View(const RoadNetwork& n) {
   v.station_source_id = {n.station_source_id.offsets, n.station_source_id.chars};
   v.station_name = {n.station_name.offsets, n.station_name.chars};
   v.station_operator = {n.station_operator.offsets, n.station_operator.chars};
+  v.station_first_plug = n.station_first_plug;
+  v.plug_connectors = n.plug_connectors;
+  v.plug_points = n.plug_points;
+  v.plug_kw = n.plug_kw;
   return v;
+}
+
+std::vector<StationPlug> StationPlugs(const RoadNetworkView& n, uint32_t s) {
+  if (!n.has_plugs()) return {{kAnyConnector, n.station_max_kw[s], n.station_points[s]}};
+  std::vector<StationPlug> out;
+  for (uint32_t g = n.station_first_plug[s]; g < n.station_first_plug[s + 1]; ++g) {
+    out.push_back({n.plug_connectors[g], n.plug_kw[g], n.plug_points[g]});
+  }
+  return out;
 }
 
 namespace {
@@ -81,6 +94,35 @@ std::string CheckStationLimits(const RoadNetworkView& n) {
   }
   if (total_points > kMaxTotalStationPoints) {
     return absl::StrCat(total_points, " charge points in all; at most ", kMaxTotalStationPoints, " are supported");
+  }
+  return "";
+}
+
+// The plug groups, when present: offsets over the groups, the points of each station's groups
+// summing to its station_points, powers within the limits and none above the station's.
+std::string CheckStationPlugs(const RoadNetworkView& n) {
+  if (!n.has_plugs())
+    return n.plug_connectors.empty() && n.plug_points.empty() && n.plug_kw.empty()
+               ? ""
+               : "plug groups without station_first_plug";
+  const size_t groups = n.plug_connectors.size();
+  if (n.plug_points.size() != groups || n.plug_kw.size() != groups) return "plug arrays differ in size";
+  if (std::string e = CheckOffsets("station_first_plug", n.station_first_plug, n.station_node.size(), groups);
+      !e.empty()) {
+    return e;
+  }
+  for (size_t s = 0; s < n.station_node.size(); ++s) {
+    uint64_t points = 0;
+    for (uint32_t g = n.station_first_plug[s]; g < n.station_first_plug[s + 1]; ++g) {
+      const double kw = static_cast<double>(n.plug_kw[g]);
+      if (!(kw >= 0 && kw <= static_cast<double>(n.station_max_kw[s]))) {
+        return absl::StrCat("station ", s, " has a plug group of ", kw, " kW (0..", n.station_max_kw[s], ")");
+      }
+      points += n.plug_points[g];
+    }
+    if (points != n.station_points[s]) {
+      return absl::StrCat("station ", s, " has ", points, " points in plug groups, ", n.station_points[s], " in all");
+    }
   }
   return "";
 }
@@ -127,6 +169,7 @@ std::string CheckNetwork(const RoadNetworkView& n) {
     return "station arrays differ in size";
   }
   if (std::string e = CheckStationLimits(n); !e.empty()) return e;
+  if (std::string e = CheckStationPlugs(n); !e.empty()) return e;
   if (std::string e = CheckStrings("station_source_id", n.station_source_id, stations); !e.empty()) {
     return e;
   }

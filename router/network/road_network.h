@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/string_view.h"
+#include "router/base/connectors.h"
 #include "router/base/geo.h"
 #include "router/network/road_class.h"
 
@@ -67,6 +68,15 @@ struct RoadNetwork {
   StringTable station_source_id;
   StringTable station_name;
   StringTable station_operator;
+  // Each station's charge points by kind (issue #18 "Plugs"): station s has the groups
+  // station_first_plug[s] .. [s + 1], each plug_points[g] points with connectors
+  // plug_connectors[g] (kAnyConnector: unknown) at plug_kw[g] kW; their points sum to
+  // station_points[s]. All empty in a data set written before them: every point then takes any
+  // connector at station_max_kw (StationPlugs gives that view).
+  std::vector<uint32_t> station_first_plug;
+  std::vector<ConnectorMask> plug_connectors;
+  std::vector<uint32_t> plug_points;
+  std::vector<float> plug_kw;
 
   uint32_t node_count() const { return static_cast<uint32_t>(node_coord.size()); }
   uint32_t arc_count() const { return static_cast<uint32_t>(head.size()); }
@@ -98,15 +108,29 @@ struct RoadNetworkView {
   StringTableView station_source_id;
   StringTableView station_name;
   StringTableView station_operator;
+  std::span<const uint32_t> station_first_plug{};  // empty: no plug sections (see RoadNetwork)
+  std::span<const ConnectorMask> plug_connectors{};
+  std::span<const uint32_t> plug_points{};
+  std::span<const float> plug_kw{};
 
   uint32_t node_count() const { return static_cast<uint32_t>(node_coord.size()); }
   uint32_t arc_count() const { return static_cast<uint32_t>(head.size()); }
   uint32_t station_count() const { return static_cast<uint32_t>(station_node.size()); }
+  bool has_plugs() const { return !station_first_plug.empty(); }
   // Tail of every arc (RoutingKit's invert of first_out).
   std::vector<uint32_t> ComputeTails() const;
 };
 
 RoadNetworkView View(const RoadNetwork& network);
+
+// One group of a station's charge points (see RoadNetwork::station_first_plug).
+struct StationPlug {
+  ConnectorMask connectors = kAnyConnector;
+  float kw = 0;
+  uint32_t points = 0;
+};
+// Station s's groups; without plug sections one group: all its points, any connector, max kW.
+std::vector<StationPlug> StationPlugs(const RoadNetworkView& network, uint32_t s);
 
 // What stations may be (README "Limits"). The importers reject more with a message, and
 // CheckNetwork refuses a data set that holds more, because the CSDB keeps state per charge point:

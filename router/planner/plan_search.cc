@@ -39,7 +39,23 @@ Planner::PlanSearch::PlanSearch(Planner& planner, const PlanRequest& request, co
       open_(planner.open_),
       curves_(planner.curves_),
       least_energy_(planner.least_energy_),
-      least_time_(planner.least_time_) {}
+      least_time_(planner.least_time_) {
+  const RoadNetworkView& n = planner.data_.network;
+  if (car_.TakesEveryPoint()) {
+    station_kw_ = n.station_max_kw;
+    kw_index_ = planner.station_kw_index_;
+    distinct_kw_ = &planner.distinct_kw_;
+    return;
+  }
+  planner.vehicle_kw_.resize(station_count_);
+  for (uint32_t s = 0; s < station_count_; ++s) {
+    planner.vehicle_kw_[s] = static_cast<float>(VehicleStationKw(n, s, car_));
+  }
+  IndexStationPowers(planner.vehicle_kw_, &planner.vehicle_distinct_kw_, &planner.vehicle_kw_index_);
+  station_kw_ = planner.vehicle_kw_;
+  kw_index_ = planner.vehicle_kw_index_;
+  distinct_kw_ = &planner.vehicle_distinct_kw_;
+}
 
 absl::StatusOr<Plan> Planner::PlanSearch::Run() {
   Plan plan;
@@ -201,7 +217,7 @@ void Planner::PlanSearch::StartAtOriginStation() {
 // The charging curve of every distinct station power, for this vehicle.
 void Planner::PlanSearch::MakeCurves() {
   curves_.clear();
-  for (double kw : planner_.distinct_kw_) curves_.push_back(model_.Curve(kw));
+  for (double kw : *distinct_kw_) curves_.push_back(model_.Curve(kw));
 }
 
 // A bound reached the top: weigh it into its estimate, whose key is no lower.
@@ -353,7 +369,7 @@ Planner::PlanSearch::Expansion Planner::PlanSearch::ExpansionOf(uint32_t u) cons
   Expansion e;
   e.u = u;
   e.at_station = u < station_count_;
-  e.station_kw = e.at_station ? planner_.data_.network.station_max_kw[u] : 0;
+  e.station_kw = e.at_station ? station_kw_[u] : 0;
   e.soc_in = lu.soc_in;
   e.max_soc = e.at_station ? std::max(lu.soc_in, car_.end_soc) : lu.soc_in;
   e.budget = BudgetMwh(car_.UsableKwh(e.max_soc));
@@ -401,7 +417,7 @@ double Planner::PlanSearch::ChargeTarget(const Expansion& e, uint32_t w, double 
     case Strategy::kEconomic:
       // Keep charging while the next station would charge slower than this one does now.
       if (w < station_count_) {
-        const double next_kw = model_.ChargeKw(planner_.data_.network.station_max_kw[w]);
+        const double next_kw = model_.ChargeKw(station_kw_[w]);
         if (model_.PowerAt(target, e.station_kw) > next_kw) {
           const double lo = std::max(target, ChargingModel::kPhaseSwitchSoc);
           target = model_.PowerAt(lo, e.station_kw) <= next_kw
@@ -638,6 +654,7 @@ void Planner::PlanSearch::AddStopAndLeg(uint32_t from, uint32_t to, Plan* plan) 
     stop.soc_out = lt.parent_soc_out;
     stop.charge_s = lt.parent_charge_s;
     stop.overhead_s = request_.stop_overhead_s;
+    stop.power_kw = static_cast<double>(station_kw_[from]);
     stop.departure_s = stop.arrival_s + stop.wait_s + stop.overhead_s + stop.charge_s;
     plan->waiting_s += stop.wait_s;
     plan->overhead_s += stop.overhead_s;

@@ -67,8 +67,11 @@ class Planner::PlanSearch {
   uint32_t origin() const { return station_count_; }
   uint32_t destination() const { return station_count_ + 1; }
   uint32_t NodeOf(uint32_t g) const;
-  bool Excluded(uint32_t w) const { return !request_.station_excluded.empty() && request_.station_excluded[w]; }
-  const ChargingCurve& Curve(uint32_t station) const { return curves_[planner_.station_kw_index_[station]]; }
+  // Excluded by the request, or no charge point there fits the vehicle.
+  bool Excluded(uint32_t w) const {
+    return (!request_.station_excluded.empty() && request_.station_excluded[w]) || station_kw_[w] < 0;
+  }
+  const ChargingCurve& Curve(uint32_t station) const { return curves_[kw_index_[station]]; }
 
   // Steps of Run(), in order.
   void ComputeHeuristic();
@@ -127,6 +130,12 @@ class Planner::PlanSearch {
   const uint32_t station_count_;
   const uint32_t origin_node_;
   const bool extras_;  // the vehicle's consumption extras change B(v)'s energies
+  // Each station's power for this vehicle (negative: no point fits) and its index into the
+  // distinct powers the curves follow: the Planner's own when the vehicle takes every point at
+  // its power (Vehicle::TakesEveryPoint), else made for this plan.
+  std::span<const float> station_kw_;
+  std::span<const uint32_t> kw_index_;
+  const std::vector<double>* distinct_kw_;
   PlanStats stats_;
   absl::Status interrupted_;
 

@@ -43,21 +43,7 @@ Planner::Planner(const RoutingData& data, std::shared_ptr<const StationDistances
                      ? std::move(distances)
                      : StationDistances::Build(data)) {
   const RoadNetworkView& n = data_.network;
-  // A NaN power (which the import rejects) would break the sort: such stations share one
-  // entry at the end, whose curve cannot charge, as ChargingModel answers for NaN.
-  for (double kw : n.station_max_kw) {
-    if (!std::isnan(kw)) distinct_kw_.push_back(kw);
-  }
-  std::sort(distinct_kw_.begin(), distinct_kw_.end());
-  distinct_kw_.erase(std::unique(distinct_kw_.begin(), distinct_kw_.end()), distinct_kw_.end());
-  const uint32_t nan_index = static_cast<uint32_t>(distinct_kw_.size());
-  for (double kw : n.station_max_kw) {
-    station_kw_index_.push_back(
-        std::isnan(kw) ? nan_index
-                       : static_cast<uint32_t>(std::lower_bound(distinct_kw_.begin(), distinct_kw_.end(), kw) -
-                                               distinct_kw_.begin()));
-  }
-  distinct_kw_.push_back(std::numeric_limits<double>::quiet_NaN());
+  IndexStationPowers(n.station_max_kw, &distinct_kw_, &station_kw_index_);
   dist_.assign(n.node_count(), kInfDistance);
   const uint32_t arcs = static_cast<uint32_t>(n.head.size());
   arc_time_.assign(arcs, kInfDistance);
@@ -68,6 +54,39 @@ Planner::Planner(const RoutingData& data, std::shared_ptr<const StationDistances
       arc_energy_[a] = std::min<uint64_t>(arc_energy_[a], n.alternative_energy_mwh[i]);
     }
   }
+}
+
+void IndexStationPowers(std::span<const float> kw, std::vector<double>* distinct, std::vector<uint32_t>* index) {
+  // A NaN power (which the import rejects) would break the sort: such stations share one
+  // entry at the end, whose curve cannot charge, as ChargingModel answers for NaN. So do
+  // stations where no point fits, which the planner never stops at.
+  auto unusable = [](double p) { return std::isnan(p) || p < 0; };
+  distinct->clear();
+  index->clear();
+  for (double p : kw) {
+    if (!unusable(p)) distinct->push_back(p);
+  }
+  std::sort(distinct->begin(), distinct->end());
+  distinct->erase(std::unique(distinct->begin(), distinct->end()), distinct->end());
+  const uint32_t nan_index = static_cast<uint32_t>(distinct->size());
+  for (double p : kw) {
+    index->push_back(unusable(p) ? nan_index
+                                 : static_cast<uint32_t>(std::lower_bound(distinct->begin(), distinct->end(), p) -
+                                                         distinct->begin()));
+  }
+  distinct->push_back(std::numeric_limits<double>::quiet_NaN());
+}
+
+double VehicleStationKw(const RoadNetworkView& n, uint32_t s, const Vehicle& vehicle) {
+  if (vehicle.TakesEveryPoint()) return n.station_max_kw[s];
+  if (!n.has_plugs())
+    return n.station_points[s] > 0 ? vehicle.PointKw(kAnyConnector, static_cast<double>(n.station_max_kw[s])) : -1;
+  double best = -1;  // no allocation per station, as StationPlugs would make: this runs per plan
+  for (uint32_t g = n.station_first_plug[s]; g < n.station_first_plug[s + 1]; ++g) {
+    if (n.plug_points[g] > 0)
+      best = std::max(best, vehicle.PointKw(n.plug_connectors[g], static_cast<double>(n.plug_kw[g])));
+  }
+  return best;
 }
 
 void Planner::Search(uint32_t source, bool energy, uint64_t bound, const std::vector<bool>& is_target,

@@ -124,6 +124,7 @@ struct PlanStop {
   double dwell_s = 0;      // at a via: its dwell, before any wait and charge
   int32_t via = -1;        // the index into PlanRequest::vias this stop is; -1: a charging stop
   double departure_s = 0;  // arrival + dwell + wait + overhead + charge
+  double power_kw = 0;     // the station's power for this vehicle (its best fitting point's)
 };
 
 struct PlanStats {
@@ -202,7 +203,20 @@ class Planner {
   std::vector<ChargingCurve> curves_;                // per distinct station power
   std::vector<double> distinct_kw_;                  // station powers, sorted, each once
   std::vector<uint32_t> station_kw_index_;           // station -> index into distinct_kw_
+  // The same for a vehicle that does not take every point at its power (Vehicle::TakesEveryPoint),
+  // made per plan: its power at each station (negative: no point fits, not a stop).
+  std::vector<float> vehicle_kw_;
+  std::vector<double> vehicle_distinct_kw_;
+  std::vector<uint32_t> vehicle_kw_index_;
 };
+
+// The power (kW, before the car's max_charge_kw) `vehicle` charges at station `s`: that of its
+// best fitting charge point under its AC/DC caps (Vehicle::PointKw); negative when none fits.
+double VehicleStationKw(const RoadNetworkView& network, uint32_t s, const Vehicle& vehicle);
+
+// Each power's index into `distinct` (sorted, each once, a NaN entry last for NaN or negative
+// powers: those cannot charge), as the planner keeps them to share charging curves.
+void IndexStationPowers(std::span<const float> kw, std::vector<double>* distinct, std::vector<uint32_t>* index);
 
 }  // namespace evr
 

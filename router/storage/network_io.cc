@@ -34,11 +34,25 @@ void ForEachArray(Fn&& fn, auto& network) {
   fn("station.operator.chars", network.station_operator.chars);
 }
 
+// Written since issue #18 "Plugs"; a data set without them still loads (every point then takes
+// any connector at the station's power), so the format version stays.
+template <typename Fn>
+void ForEachPlugArray(Fn&& fn, auto& network) {
+  fn("station.first_plug", network.station_first_plug);
+  fn("station.plug_connectors", network.plug_connectors);
+  fn("station.plug_points", network.plug_points);
+  fn("station.plug_kw", network.plug_kw);
+}
+
 }  // namespace
 
 void AddNetworkSections(const RoadNetwork& network, DataSetWriter* writer) {
   AddSections(
       writer, "", [](auto&& fn, const auto& d) { ForEachArray(fn, d); }, network);
+  if (!network.station_first_plug.empty()) {
+    AddSections(
+        writer, "", [](auto&& fn, const auto& d) { ForEachPlugArray(fn, d); }, network);
+  }
 }
 
 absl::StatusOr<RoadNetworkView> NetworkFromDataSet(const DataSet& dataset) {
@@ -46,6 +60,10 @@ absl::StatusOr<RoadNetworkView> NetworkFromDataSet(const DataSet& dataset) {
   const auto for_each = [](auto&& fn, auto& v) { ForEachArray(fn, v); };
   if (absl::Status status = GetSections(dataset, "", for_each, &view); !status.ok()) {
     return status;
+  }
+  if (dataset.Has("station.first_plug")) {
+    const auto for_each_plug = [](auto&& fn, auto& v) { ForEachPlugArray(fn, v); };
+    if (absl::Status status = GetSections(dataset, "", for_each_plug, &view); !status.ok()) return status;
   }
   if (std::string problem = CheckNetwork(view); !problem.empty()) {
     return absl::DataLossError(absl::StrCat("data set network is inconsistent: ", problem));

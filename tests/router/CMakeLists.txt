@@ -9,17 +9,18 @@ function(evr_router_tests module)
   catch_discover_tests(${target} PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-evr_router_tests(base csv_test.cc)
+evr_router_tests(base connectors_test.cc csv_test.cc)
 evr_router_tests(network node_snap_test.cc)
 evr_router_tests(model charging_model_test.cc vehicle_test.cc)
-evr_router_tests(import graphml_import_test.cc osm_import_test.cc profile_test.cc station_import_test.cc)
+evr_router_tests(import graphml_import_test.cc osm_import_test.cc profile_test.cc station_import_test.cc
+                 station_plugs_test.cc)
 evr_router_tests(build network_build_test.cc real_maps_test.cc)
 evr_router_tests(search boa_star_test.cc contraction_hierarchy_test.cc pareto_ch_test.cc pareto_sweep_test.cc
                  pareto_router_test.cc station_pairs_test.cc routing_data_test.cc)
 evr_router_tests(storage dataset_test.cc routing_sections_test.cc)
 evr_router_tests(export network_export_test.cc route_geometry_test.cc)
 evr_router_tests(planner planner_test.cc planner_brute_force_test.cc planner_open_list_test.cc planner_pairs_test.cc
-                 planner_trip_options_test.cc)
+                 planner_trip_options_test.cc planner_plugs_test.cc)
 evr_router_tests(synth synth_test.cc synth_real_test.cc)
 evr_router_tests(prepare prepare_test.cc)
 evr_router_tests(tools flags_test.cc terminal_progress_test.cc token_flags_test.cc)

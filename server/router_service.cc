@@ -20,6 +20,7 @@
 #include "router/planner/planner.h"
 #include "server/input_limits.h"
 #include "server/router_trip.h"
+#include "server/tsan_handoff.h"
 
 namespace evr::server {
 namespace {
@@ -442,12 +443,18 @@ struct RouterService::Worker {
 };
 
 // One call: its interrupt follows the deadline and the client's cancellation. Deletes itself once
-// gRPC is done with it (after Finish).
+// gRPC is done with it (after Finish). The TSan handoff makes visible that OnCancel (on a gRPC
+// executor thread) comes after the constructor, an order TSan cannot see inside libgrpc.
 class RouterService::Call final : public grpc::ServerUnaryReactor {
  public:
   explicit Call(grpc::CallbackServerContext* ctx)
-      : deadline_(ctx->deadline()), interrupt_(SteadyDeadline(ctx->deadline())) {}
-  void OnCancel() override { interrupt_.Cancel(); }
+      : deadline_(ctx->deadline()), interrupt_(SteadyDeadline(ctx->deadline())) {
+    TsanHandoffRelease(this);
+  }
+  void OnCancel() override {
+    TsanHandoffAcquire(this);
+    interrupt_.Cancel();
+  }
   void OnDone() override { delete this; }
   CallInterrupt& interrupt() { return interrupt_; }
   std::chrono::system_clock::time_point deadline() const { return deadline_; }

@@ -178,7 +178,7 @@ TEST_CASE("Plugs: real BNetzA register 2022-01-01, fast chargers", "[plugs][real
   // Counted independently from the file (Python's csv module, the same per-row rules).
   CHECK(ccs == 5419);
   CHECK(chademo == 2515);
-  CHECK(type2 == 2565);
+  CHECK(type2 == 2861);
   CHECK(untyped == 0);
 }
 

@@ -27,7 +27,8 @@ RoadNetwork Line(const std::vector<StationInput>& stations) {
   const uint32_t a = in.AddNode({49.0, 8.0}), b = in.AddNode({49.0, 8.5}), c = in.AddNode({49.0, 9.0});
   in.AddWay({a, b}, RoadClass::kMotorway, Direction::kBoth, 130);
   in.AddWay({b, c}, RoadClass::kMotorway, Direction::kBoth, 130);
-  absl::StatusOr<RoadNetwork> n = BuildNetwork(in, stations, *BuiltinProfile("autobahn"), PaperEnergyModel(), {});
+  absl::StatusOr<RoadNetwork> n =
+      BuildNetwork(in, stations, *BuiltinProfile("autobahn"), PaperEnergyModel(), {}, nullptr);
   REQUIRE(n.ok());
   return *std::move(n);
 }
@@ -57,7 +58,7 @@ uint32_t NodeNear(const RoadNetworkView& n, LatLon p) {
   return best;
 }
 
-uint32_t StationNamed(const RoadNetworkView& n, std::string_view name) {
+uint32_t StationNamed(const RoadNetworkView& n, absl::string_view name) {
   for (uint32_t s = 0; s < n.station_count(); ++s) {
     if (n.station_name[s] == name) return s;
   }
@@ -157,7 +158,8 @@ TEST_CASE("Planner: a car stops only where a point fits, at that point's power",
   }
   SECTION("a DC cap on a car that takes every point") {
     const Vehicle car = Car(kAnyConnector, Vehicle::kUncappedKw, 40);
-    const PlanStop& stop = OneStop(planner.PlanTrip(Trip(n, car), ZeroOracle()), car, 40);
+    const absl::StatusOr<Plan> plan = planner.PlanTrip(Trip(n, car), ZeroOracle());
+    const PlanStop& stop = OneStop(plan, car, 40);
     CHECK((stop.station == ccs || stop.station == mixed));
   }
   SECTION("no point fits: unreachable, as without stations") {

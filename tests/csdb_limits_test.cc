@@ -273,6 +273,12 @@ TEST_CASE("CSDB limits: a data set with a station beyond the limits is refused b
   REQUIRE(network.station_points.size() == 3);
   const std::string path =
       (std::filesystem::temp_directory_path() / ("evr_csdb_limits_" + std::to_string(getpid()) + ".evr")).string();
+  // Without plug sections (a data set from before plugs), whose groups would have to sum to the
+  // points patched here: the limits are what this test is about.
+  network.station_first_plug.clear();
+  network.plug_connectors.clear();
+  network.plug_points.clear();
+  network.plug_kw.clear();
   const auto load_with = [&](uint32_t points, float kw) {
     network.station_points[1] = points;
     network.station_max_kw[1] = kw;

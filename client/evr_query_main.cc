@@ -37,6 +37,8 @@ constexpr char kUsage[] = R"(usage:
       [--statistics] [--json] [--geojson FILE]
       [--end-soc X] [--min-arrival-soc X] [--min-charger-arrival-soc X] [--stop-overhead-s S]
       [--aux-power-kw KW] [--consumption-factor F] [--via WAYPOINT[@DWELL_S] ...] [--alternatives N]
+      [--latest-departure EPOCH [--earliest-departure EPOCH] [--departure-step-s S]
+       [--minimize total|arrival]] [--csdb-now EPOCH]
   evr-query [--router ADDR] pareto --from WAYPOINT --to WAYPOINT [--budget KWH] [--epsilon E]
       [--costs-only] [--json] [--geojson FILE]
   evr-query [--router ADDR] info [--stations] [--json]
@@ -45,6 +47,9 @@ WAYPOINT is LAT,LNG (snapped to the nearest road within 5 km), stations/N or nod
 --router defaults to 127.0.0.1:50051, --deadline-ms to 60000. Waits come from the router's
 --csdb unless --csdb names another or --no-csdb turns them off; without --csdb, a CSDB that
 cannot be reached gives zero waits (flagged), with --csdb it is an error unless --waits-fallback.
+--latest-departure asks for the best departure between --depart (or --earliest-departure) and
+it, every --departure-step-s (default 900, at most 96 candidates), by least total time or
+earliest arrival (--minimize, default total). --csdb-now sets the CSDB's clock for the waits.
 Exit codes: 0 ok, 1 the call failed (the gRPC status is printed), 2 bad command line.
 )";
 
@@ -84,6 +89,11 @@ void AddFlags(Flags& flags, Args& a) {
                                            {"--aux-power-kw", "KW", "auxiliary power (heating, A/C)"},
                                            {"--consumption-factor", "F", "factor on B(v) energy"},
                                            {"--alternatives", "N", "further plans with other stations"},
+                                           {"--latest-departure", "EPOCH", "best departure up to this time"},
+                                           {"--earliest-departure", "EPOCH", "best departure from this time"},
+                                           {"--departure-step-s", "S", "between candidate departures"},
+                                           {"--minimize", "total|arrival", "what the best departure minimises"},
+                                           {"--csdb-now", "EPOCH", "the CSDB's clock for the waits"},
                                            {"--strategy", "NAME", "charging strategy"},
                                            {"--min-kw", "KW", "slowest station to use"},
                                            {"--csdb", "ADDR", "the CSDB for waits"},
@@ -253,6 +263,38 @@ absl::Status ParseVia(const std::string& text, pb::Via* out) {
   return ParseWaypoint(text.substr(0, at), "--via", out->mutable_point());
 }
 
+// --latest-departure and its companions into departure_window (which any of them sets; the
+// server checks the values), and --csdb-now.
+absl::Status ParseDepartureWindow(const Args& a, pb::PlanChargingRouteRequest* req) {
+  pb::DepartureWindow window;
+  bool any = false;
+  const std::pair<const char*, void (pb::DepartureWindow::*)(double)> numeric[] = {
+      {"--latest-departure", &pb::DepartureWindow::set_latest},
+      {"--earliest-departure", &pb::DepartureWindow::set_earliest},
+      {"--departure-step-s", &pb::DepartureWindow::set_step_s}};
+  for (const auto& [flag, setter] : numeric) {
+    if (!a.values.count(flag)) continue;
+    absl::StatusOr<double> x = Number(a, flag);
+    if (!x.ok()) return x.status();
+    (window.*setter)(*x);
+    any = true;
+  }
+  if (a.values.count("--minimize")) {
+    const std::string& m = a.values.at("--minimize");
+    if (m != "total" && m != "arrival")
+      return Usage(absl::StrCat("--minimize must be total or arrival, got '", m, "'"));
+    window.set_minimize(m == "total" ? pb::MINIMIZE_TOTAL : pb::MINIMIZE_ARRIVAL);
+    any = true;
+  }
+  if (any) *req->mutable_departure_window() = window;
+  if (a.values.count("--csdb-now")) {
+    absl::StatusOr<double> now = Number(a, "--csdb-now");
+    if (!now.ok()) return now.status();
+    req->mutable_csdb()->set_now(*now);
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
   pb::PlanChargingRouteRequest req;
   if (absl::Status s = ParseWaypoint(a.values.at("--from"), "--from", req.mutable_origin()); !s.ok()) return s;
@@ -313,7 +355,34 @@ absl::StatusOr<pb::PlanChargingRouteRequest> PlanRequest(const Args& a) {
   if (a.values.count("--scenario")) csdb->set_scenario(a.values.at("--scenario"));
   csdb->set_use_statistics(a.statistics);
   if (a.values.count("--geojson")) req.mutable_geometry()->set_geojson(true);
+  if (absl::Status s = ParseDepartureWindow(a, &req); !s.ok()) return s;
   return req;
+}
+
+// The candidates of a departure window, the best marked, and what leaving at once would be.
+void PrintDeparture(const pb::DepartureChoice& d) {
+  std::printf("\nbest departure (least %s): %s UTC, waiting %.0f min less than leaving at %s\n",
+              d.minimize() == "arrival" ? "arrival time" : "total time", Clock(d.best_departure_time()).c_str(),
+              d.waiting_saved_s() / 60,
+              d.candidates_size() > 0 ? Clock(d.candidates(0).departure_time()).c_str() : "-");
+  std::printf("  %-12s %-11s %8s %8s\n", "depart", "arrive", "total", "waiting");
+  for (int i = 0; i < d.candidates_size(); ++i) {
+    const pb::DepartureCandidate& c = d.candidates(i);
+    if (!c.reachable()) {
+      std::printf("  %-12s unreachable\n", Clock(c.departure_time()).c_str());
+      continue;
+    }
+    std::printf("%s %-12s %-11s %8s %8s\n", static_cast<uint32_t>(i) == d.best_index() ? " *" : "  ",
+                Clock(c.departure_time()).c_str(), Clock(c.arrival_time()).c_str(), Duration(c.total_s()).c_str(),
+                Duration(c.waiting_s()).c_str());
+  }
+  if (d.has_earliest()) {
+    const pb::PlanTotals& t = d.earliest().totals();
+    std::printf("leaving at %s instead: total %s (driving %s, waiting %s, charging %s), %d stops, arrival %s UTC\n",
+                Clock(d.candidates(0).departure_time()).c_str(), Duration(t.total_s()).c_str(),
+                Duration(t.driving_s()).c_str(), Duration(t.waiting_s()).c_str(), Duration(t.charging_s()).c_str(),
+                d.earliest().stops_size(), Clock(t.arrival_time()).c_str());
+  }
 }
 
 void PrintPlan(const pb::PlanChargingRouteResponse& r) {
@@ -356,6 +425,7 @@ void PrintPlan(const pb::PlanChargingRouteResponse& r) {
                 Duration(alt.totals().total_s()).c_str(), Duration(alt.totals().charging_s()).c_str(),
                 Duration(alt.totals().waiting_s()).c_str(), alt.stops_size(), stations.c_str());
   }
+  if (r.has_departure()) PrintDeparture(r.departure());
   std::printf("search %.1f ms, %llu expanded, %llu waits asked in %llu CSDB calls\n", r.stats().search_ms(),
               static_cast<unsigned long long>(r.stats().expanded()),
               static_cast<unsigned long long>(r.stats().oracle_queries()),

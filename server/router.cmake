@@ -3,6 +3,7 @@
 add_library(evr_router_service STATIC
   ${CMAKE_CURRENT_LIST_DIR}/router_service.cc
   ${CMAKE_CURRENT_LIST_DIR}/router_trip.cc
+  ${CMAKE_CURRENT_LIST_DIR}/router_depart.cc
   ${CMAKE_CURRENT_LIST_DIR}/router_server.cc
   ${CMAKE_CURRENT_LIST_DIR}/csdb_oracle.cc)
 target_include_directories(evr_router_service PUBLIC ${PROJECT_SOURCE_DIR})

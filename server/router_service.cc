@@ -19,6 +19,7 @@
 #include "router/network/network_summary.h"
 #include "router/planner/planner.h"
 #include "server/input_limits.h"
+#include "server/router_depart.h"
 #include "server/router_trip.h"
 
 namespace evr::server {
@@ -704,6 +705,8 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
   if (!to.ok()) return fail(to.status());
   absl::StatusOr<PlanRequest> plan_req = ToPlanRequest(*req, net, energy_, *from, *to);
   if (!plan_req.ok()) return fail(plan_req.status());
+  absl::StatusOr<std::optional<DepartureWindow>> window = ToDepartureWindow(*req, plan_req->departure_s);
+  if (!window.ok()) return fail(window.status());
   if (absl::Status s = ResolveVias(net, snapper_, *req, *snap_m, &*plan_req, resp); !s.ok()) return fail(s);
   std::shared_ptr<csdb::v1::Csdb::Stub> stub;
   CsdbOracle::Options oracle_options;
@@ -715,10 +718,11 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
   FillSnapped(*to, resp->mutable_destination());
   resp->set_strategy(StrategyName(plan_req->strategy));
   resp->set_waits_fallback(fallback_now);
-  const bool queued = Submit([this, call, req, resp, plan_req = *std::move(plan_req), stub = std::move(stub),
-                              oracle_options, fallback = req->csdb().fallback_to_zero_waits()](Worker& w) mutable {
-    RunPlan(w, call, *req, plan_req, stub.get(), oracle_options, fallback, resp);
-  });
+  const bool queued =
+      Submit([this, call, req, resp, plan_req = *std::move(plan_req), window = *window, stub = std::move(stub),
+              oracle_options, fallback = req->csdb().fallback_to_zero_waits()](Worker& w) mutable {
+        RunPlan(w, call, *req, plan_req, window, stub.get(), oracle_options, fallback, resp);
+      });
   if (!queued) call->Finish(Overloaded());
   return call;
 }
@@ -726,7 +730,8 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
 // On a worker: the plan (again on zero waits if the CSDB failed and the request allows that),
 // then the answer.
 void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingRouteRequest& req, PlanRequest& plan_req,
-                            csdb::v1::Csdb::Stub* stub, const CsdbOracle::Options& oracle_options, bool fallback,
+                            const std::optional<DepartureWindow>& window, csdb::v1::Csdb::Stub* stub,
+                            const CsdbOracle::Options& oracle_options, bool fallback,
                             routerpb::PlanChargingRouteResponse* resp) {
   CallInterrupt& interrupt = call->interrupt();
   const auto stop = [&](const absl::Status& s) {
@@ -744,7 +749,9 @@ void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingR
     if (!fallback) interrupt.set_oracle(&*oracle);
   }
   const ZeroOracle zero;
-  absl::StatusOr<Plan> plan = w.planner.PlanTrip(plan_req, oracle ? static_cast<const WaitingOracle&>(*oracle) : zero);
+  std::optional<DepartureChoice> choice;  // with a departure window
+  absl::StatusOr<Plan> plan =
+      PlanDepartures(w.planner, plan_req, oracle ? static_cast<const WaitingOracle&>(*oracle) : zero, window, &choice);
   interrupt.set_oracle(nullptr);
   if (absl::Status s = interrupt.CheckCall(); !s.ok()) return stop(s);
   if (oracle && !oracle->failed().ok()) {
@@ -752,7 +759,7 @@ void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingR
     // Waits asked before the failure may be real and later ones zero: plan again on zeros
     // alone so that the answer is one consistent zero-wait plan.
     resp->set_waits_fallback(true);
-    plan = w.planner.PlanTrip(plan_req, zero);
+    plan = PlanDepartures(w.planner, plan_req, zero, window, &choice);
   }
   if (!plan.ok()) return stop(plan.status());
   if (plan->status == PlanStatus::kUnreachable) {
@@ -763,6 +770,16 @@ void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingR
     if (absl::Status s = FillPlan(data_, alternative, plan_req.vehicle, req.geometry(), resp->add_alternatives());
         !s.ok()) {
       return stop(s);
+    }
+  }
+  if (choice) {
+    FillDepartureChoice(*choice, window->minimize, resp->mutable_departure());
+    if (choice->earliest_plan.status == PlanStatus::kOk) {
+      if (absl::Status s = FillPlan(data_, choice->earliest_plan, plan_req.vehicle, req.geometry(),
+                                    resp->mutable_departure()->mutable_earliest());
+          !s.ok()) {
+        return stop(s);
+      }
     }
   }
   FillStats(plan->stats, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),

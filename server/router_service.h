@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "proto/router.grpc.pb.h"
 #include "router/model/energy_model.h"
 #include "router/network/node_snap.h"
+#include "router/planner/plan_departure.h"
 #include "router/planner/planner.h"
 #include "router/planner/station_distances.h"
 #include "router/search/routing_data.h"
@@ -90,8 +92,8 @@ class RouterService final : public routerpb::Router::CallbackService {
                           std::shared_ptr<csdb::v1::Csdb::Stub>* stub, CsdbOracle::Options* oracle_options,
                           bool* fallback_now);
   void RunPlan(Worker& w, Call* call, const routerpb::PlanChargingRouteRequest& req, PlanRequest& plan_req,
-               csdb::v1::Csdb::Stub* stub, const CsdbOracle::Options& oracle_options, bool fallback,
-               routerpb::PlanChargingRouteResponse* resp);
+               const std::optional<DepartureWindow>& window, csdb::v1::Csdb::Stub* stub,
+               const CsdbOracle::Options& oracle_options, bool fallback, routerpb::PlanChargingRouteResponse* resp);
 
   const DataSet& dataset_;
   const RoutingData& data_;

@@ -16,6 +16,8 @@ if(TARGET evr_router_service AND TARGET evr_csdb_service)
   evr_server_router_test(evr_server_router_vehicle_tests server_router_vehicle_test.cc "router server vehicle")
   evr_server_router_test(evr_server_router_overload_tests server_router_overload_test.cc "router server overload")
   evr_server_router_test(evr_server_router_trip_tests server_router_trip_test.cc "router server trip")
+  evr_server_router_test(evr_server_router_depart_tests server_router_depart_test.cc "router server departure"
+                         evr_csdb_service)
   if(TARGET evr-query)
     add_test(NAME router_cli COMMAND ${CMAKE_CURRENT_LIST_DIR}/router_cli_test.sh $<TARGET_FILE:router-server>
              $<TARGET_FILE:csdb-server> $<TARGET_FILE:evr-query> $<TARGET_FILE:evr-prepare>)

@@ -19,7 +19,7 @@ evr_router_tests(search boa_star_test.cc contraction_hierarchy_test.cc pareto_ch
 evr_router_tests(storage dataset_test.cc routing_sections_test.cc)
 evr_router_tests(export network_export_test.cc route_geometry_test.cc)
 evr_router_tests(planner planner_test.cc planner_brute_force_test.cc planner_open_list_test.cc planner_pairs_test.cc
-                 planner_trip_options_test.cc)
+                 planner_trip_options_test.cc planner_departure_test.cc)
 evr_router_tests(synth synth_test.cc synth_real_test.cc)
 evr_router_tests(prepare prepare_test.cc)
 evr_router_tests(tools flags_test.cc terminal_progress_test.cc token_flags_test.cc)

@@ -50,6 +50,13 @@ check "plan Hamburg-Munich with CSDB waits" 0 "^total [0-9]+h[0-9]+m .* stops" -
   --to 48.14,11.58 --battery 40 --strategy adaptive --csdb "$csdb"
 check "plan table has stops" 0 "stop stations/[0-9]+" -- "${q[@]}" plan --from 53.55,9.99 --to 48.14,11.58 \
   --battery 40 --strategy min-charge --depart 1700000000
+check "plan best departure" 0 "^best departure \(least total time\)" -- "${q[@]}" plan --from 53.55,9.99 \
+  --to 48.14,11.58 --battery 40 --depart 1700000000 --latest-departure 1700003600 --departure-step-s 1800 \
+  --csdb "$csdb" --csdb-now 1700000000
+check "query bad --minimize" 2 "minimize" -- "${q[@]}" plan --from 53.55,9.99 --to 48.14,11.58 --battery 40 \
+  --latest-departure 1700003600 --minimize soon
+check "reversed window exits 1" 1 "INVALID_ARGUMENT: departure_window.latest" -- "${q[@]}" plan --from 53.55,9.99 \
+  --to 48.14,11.58 --battery 40 --depart 1700000000 --latest-departure 1699990000
 check "pareto" 0 "Pareto-optimal routes" -- "${q[@]}" pareto --from 53.55,9.99 --to 48.14,11.58
 check "plan --geojson" 0 "" -- "${q[@]}" plan --from 53.55,9.99 --to 48.14,11.58 --battery 40 --geojson "$work/plan.geojson"
 

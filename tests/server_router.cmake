@@ -16,6 +16,8 @@ if(TARGET evr_router_service AND TARGET evr_csdb_service)
   evr_server_router_test(evr_server_router_vehicle_tests server_router_vehicle_test.cc "router server vehicle")
   evr_server_router_test(evr_server_router_overload_tests server_router_overload_test.cc "router server overload")
   evr_server_router_test(evr_server_router_trip_tests server_router_trip_test.cc "router server trip")
+  evr_server_router_test(evr_server_router_depart_tests server_router_depart_test.cc "router server departure"
+                         evr_csdb_service)
   evr_server_router_test(evr_server_router_plugs_tests server_router_plugs_test.cc "router server plugs")
   evr_server_router_test(evr_server_router_range_tests server_router_range_test.cc "router server range")
   if(TARGET evr-query)

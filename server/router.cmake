@@ -3,6 +3,7 @@
 add_library(evr_router_service STATIC
   ${CMAKE_CURRENT_LIST_DIR}/router_service.cc
   ${CMAKE_CURRENT_LIST_DIR}/router_trip.cc
+  ${CMAKE_CURRENT_LIST_DIR}/router_vehicle.cc
   ${CMAKE_CURRENT_LIST_DIR}/router_depart.cc
   ${CMAKE_CURRENT_LIST_DIR}/router_plugs.cc
   ${CMAKE_CURRENT_LIST_DIR}/router_range.cc

@@ -442,6 +442,13 @@ grpc::Status RouterService::Overloaded() {
                                    " searches are already waiting for a worker (--max-queue); retry later"));
 }
 
+void RouterService::FinishStopped(Call* call, const absl::Status& s) {
+  if (s.code() == absl::StatusCode::kDeadlineExceeded || s.code() == absl::StatusCode::kCancelled) {
+    interrupted_.fetch_add(1, std::memory_order_relaxed);
+  }
+  call->Finish(ToGrpc(s));
+}
+
 void RouterService::WorkerLoop() {
   Worker worker(data_, distances_);
   while (true) {
@@ -648,12 +655,7 @@ void RouterService::RunPlan(Worker& w, Call* call, const routerpb::PlanChargingR
                             const CsdbOracle::Options& oracle_options, bool fallback,
                             routerpb::PlanChargingRouteResponse* resp) {
   CallInterrupt& interrupt = call->interrupt();
-  const auto stop = [&](const absl::Status& s) {
-    if (s.code() == absl::StatusCode::kDeadlineExceeded || s.code() == absl::StatusCode::kCancelled) {
-      interrupted_.fetch_add(1, std::memory_order_relaxed);
-    }
-    call->Finish(ToGrpc(s));
-  };
+  const auto stop = [&](const absl::Status& s) { FinishStopped(call, s); };
   if (absl::Status s = interrupt.Check(); !s.ok()) return stop(s);
   const auto start = std::chrono::steady_clock::now();
   plan_req.interrupt = &interrupt;
@@ -728,14 +730,7 @@ grpc::ServerUnaryReactor* RouterService::ComputeReachableRange(grpc::CallbackSer
     absl::StatusOr<RangeResult> result = queued_too_long.ok()
                                              ? ::evr::ComputeReachableRange(data_.network, data_.level_caps, range)
                                              : absl::StatusOr<RangeResult>(queued_too_long);
-    if (!result.ok()) {
-      const absl::StatusCode code = result.status().code();
-      if (code == absl::StatusCode::kDeadlineExceeded || code == absl::StatusCode::kCancelled) {
-        interrupted_.fetch_add(1, std::memory_order_relaxed);
-      }
-      call->Finish(ToGrpc(result.status()));
-      return;
-    }
+    if (!result.ok()) return FinishStopped(call, result.status());
     FillRangeResponse(data_.network, *result, range.origin, *req, resp);
     resp->mutable_stats()->set_search_ms(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());

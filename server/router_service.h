@@ -88,6 +88,9 @@ class RouterService final : public routerpb::Router::CallbackService {
   bool Submit(Job job);
   // RESOURCE_EXHAUSTED for a call Submit refused.
   grpc::Status Overloaded();
+  // Finishes `call` with `s`, counting it in interrupted_searches() when it is the call's deadline
+  // or cancellation that stopped the search.
+  void FinishStopped(Call* call, const absl::Status& s);
   void WorkerLoop();
   // PlanChargingRoute's steps: on the gRPC thread, which CSDB to ask for waits (if any); on a
   // worker, the plan and the answer.

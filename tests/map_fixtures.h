@@ -1,6 +1,7 @@
 #ifndef EVROUTE_TESTS_MAP_FIXTURES_H_
 #define EVROUTE_TESTS_MAP_FIXTURES_H_
 
+#include <cmath>
 #include <optional>
 #include <random>
 #include <string>
@@ -8,10 +9,12 @@
 
 #include <catch2/catch.hpp>
 
+#include "router/base/geo.h"
 #include "router/base/pareto.h"
 #include "router/build/network_build.h"
 #include "router/import/graphml_import.h"
 #include "router/import/osm_import.h"
+#include "router/import/profile.h"
 #include "router/import/station_import.h"
 #include "tests/test_data.h"
 
@@ -94,6 +97,33 @@ inline RoadNetwork RandomNetwork(uint32_t seed, int side = 10, int stations = 0)
   const PaperEnergyModel energy;
   absl::StatusOr<RoadNetwork> network = BuildNetwork(in, station_inputs, profile, energy, {}, nullptr);
   return *std::move(network);
+}
+
+// A motorway west to east at latitude 49 from lon 8.0 (A) over 8.5 (B) to 9.0 (C, ~73 km), under
+// the autobahn profile, with the given stations: the planner tests' smallest trip.
+inline RoadNetwork MotorwayLine(const std::vector<StationInput>& stations) {
+  RoadInput in;
+  const uint32_t a = in.AddNode({49.0, 8.0}), b = in.AddNode({49.0, 8.5}), c = in.AddNode({49.0, 9.0});
+  in.AddWay({a, b}, RoadClass::kMotorway, Direction::kBoth, 130);
+  in.AddWay({b, c}, RoadClass::kMotorway, Direction::kBoth, 130);
+  absl::StatusOr<RoadNetwork> n =
+      BuildNetwork(in, stations, *BuiltinProfile("autobahn"), PaperEnergyModel(), {}, nullptr);
+  REQUIRE(n.ok());
+  return *std::move(n);
+}
+
+// The road node (not a station's) nearest to p.
+inline uint32_t RoadNodeNear(const RoadNetworkView& n, LatLon p) {
+  std::vector<bool> is_station(n.node_count(), false);
+  for (uint32_t s : n.station_node) is_station[s] = true;
+  const FixedLatLon fp = ToFixed(p);
+  uint32_t best = 0;
+  double best_d = HUGE_VAL;
+  for (uint32_t v = 0; v < n.node_count(); ++v) {
+    const double dlat = n.node_coord[v].lat - fp.lat, dlon = n.node_coord[v].lon - fp.lon;
+    if (const double d = dlat * dlat + dlon * dlon; !is_station[v] && d < best_d) best_d = d, best = v;
+  }
+  return best;
 }
 
 // The cost of a path re-summed along its arcs and alternatives, checking on the way that it is

@@ -14,6 +14,7 @@
 #include "proto/router.grpc.pb.h"
 #include "server/csdb_server.h"
 #include "server/csdb_stations.h"
+#include "tests/csdb_server_fixture.h"
 #include "tests/router_server_fixture.h"
 
 namespace evr::server {
@@ -27,25 +28,7 @@ using testing::InProcessRouter;
 constexpr double kDepart = 1'700'000'000;
 constexpr double kHour = 3600;
 
-// A CSDB in process over the data set's stations.
-struct Csdb {
-  std::unique_ptr<csdb::Database> db;
-  std::unique_ptr<CsdbServer> server;
-  std::unique_ptr<cpb::Csdb::Stub> stub;
-  std::string address;
-
-  explicit Csdb(const std::string& dataset) {
-    absl::StatusOr<std::vector<csdb::Station>> stations = LoadStationsFromDataSet(dataset);
-    REQUIRE(stations.ok());
-    db = std::make_unique<csdb::Database>(*std::move(stations), nullptr);
-    REQUIRE(db->Restore().ok());
-    auto started = CsdbServer::Start(db.get(), {"127.0.0.1:0", "", "", ""});
-    REQUIRE(started.ok());
-    server = *std::move(started);
-    address = "127.0.0.1:" + std::to_string(server->port());
-    stub = cpb::Csdb::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
-  }
-};
+using Csdb = testing::InProcessCsdb;
 
 grpc::Status Plan(InProcessRouter& r, const pb::PlanChargingRouteRequest& req, pb::PlanChargingRouteResponse* resp) {
   return r.stub->PlanChargingRoute(DeadlineContext().get(), req, resp);

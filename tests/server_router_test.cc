@@ -28,6 +28,7 @@
 #include "server/csdb_server.h"
 #include "server/csdb_stations.h"
 #include "server/router_server.h"
+#include "tests/csdb_server_fixture.h"
 #include "tests/grpc_raw_calls.h"
 #include "tests/router_server_fixture.h"
 #include "tests/test_data.h"
@@ -44,25 +45,9 @@ constexpr LatLon kHamburg{53.55, 9.99}, kMunich{48.14, 11.58}, kFrankfurt{50.11,
 using testing::DeadlineContext;
 using Router = testing::InProcessRouter;
 
-struct Csdb {
-  std::unique_ptr<csdb::Database> db;
-  std::unique_ptr<CsdbServer> server;
-  std::unique_ptr<cpb::Csdb::Stub> stub;
-  std::string address;
-
-  explicit Csdb(const std::string& dataset) {
-    absl::StatusOr<std::vector<csdb::Station>> stations = LoadStationsFromDataSet(dataset);
-    REQUIRE(stations.ok());
-    db = std::make_unique<csdb::Database>(*std::move(stations), nullptr);
-    REQUIRE(db->Restore().ok());
-    auto started = CsdbServer::Start(db.get(), {"127.0.0.1:0", "", "", ""});
-    REQUIRE(started.ok());
-    server = *std::move(started);
-    address = "127.0.0.1:" + std::to_string(server->port());
-    // As the router server's channels: wait profiles may exceed gRPC's default 4 MB.
-    grpc::ChannelArguments args;
-    args.SetMaxReceiveMessageSize(CsdbChannels::kMaxReceiveBytes);
-    stub = cpb::Csdb::NewStub(grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+// The shared in-process CSDB, plus a stub with gRPC's default message limit.
+struct Csdb : testing::InProcessCsdb {
+  explicit Csdb(const std::string& dataset) : InProcessCsdb(dataset) {
     small_stub = cpb::Csdb::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
   }
   std::unique_ptr<cpb::Csdb::Stub> small_stub;  // gRPC's default message limit

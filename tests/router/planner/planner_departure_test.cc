@@ -31,46 +31,20 @@ class BusyHourOracle final : public WaitingOracle {
   }
 };
 
-// A motorway west to east at latitude 49 from lon 8.0 over 8.5 to 9.0 (~73 km) with one station
-// at 8.5 (as in planner_trip_options_test.cc): a 9 kWh car must charge there.
-RoadNetwork Line() {
-  RoadInput in;
-  const uint32_t a = in.AddNode({49.0, 8.0}), b = in.AddNode({49.0, 8.5}), c = in.AddNode({49.0, 9.0});
-  in.AddWay({a, b}, RoadClass::kMotorway, Direction::kBoth, 130);
-  in.AddWay({b, c}, RoadClass::kMotorway, Direction::kBoth, 130);
-  const std::vector<StationInput> stations = {{"b", "", "", {49.001, 8.5}, 2, 50}};
-  absl::StatusOr<RoadNetwork> n =
-      BuildNetwork(in, stations, *BuiltinProfile("autobahn"), PaperEnergyModel(), {}, nullptr);
-  REQUIRE(n.ok());
-  return *std::move(n);
-}
-
-uint32_t RoadNodeAt(const RoadNetworkView& n, LatLon p) {
-  std::vector<bool> is_station(n.node_count(), false);
-  for (uint32_t s : n.station_node) is_station[s] = true;
-  const FixedLatLon fp = ToFixed(p);
-  uint32_t best = 0;
-  double best_d = HUGE_VAL;
-  for (uint32_t v = 0; v < n.node_count(); ++v) {
-    const double dlat = n.node_coord[v].lat - fp.lat, dlon = n.node_coord[v].lon - fp.lon;
-    if (const double d = dlat * dlat + dlon * dlon; !is_station[v] && d < best_d) best_d = d, best = v;
-  }
-  return best;
-}
-
 struct LineTrip {
   std::unique_ptr<testing::PreparedRouting> f;
   PlanRequest req;
 };
 
 LineTrip MakeTrip() {
-  static const RoadNetwork network = Line();
+  // The motorway line with one 2-point 50 kW station at 8.5: a 9 kWh car must charge there.
+  static const RoadNetwork network = testing::MotorwayLine({{"b", "", "", {49.001, 8.5}, 2, 50}});
   LineTrip t;
   t.f = testing::PrepareRouting(network, SpeedLevelCaps(*BuiltinProfile("autobahn")), "departure_line");
   REQUIRE(t.f != nullptr);
   const RoadNetworkView& n = t.f->data.network;
-  t.req.origin = RoadNodeAt(n, {49.0, 8.0});
-  t.req.destination = RoadNodeAt(n, {49.0, 9.0});
+  t.req.origin = testing::RoadNodeNear(n, {49.0, 8.0});
+  t.req.destination = testing::RoadNodeNear(n, {49.0, 9.0});
   t.req.vehicle = GenericVehicle(9);
   t.req.strategy = Strategy::kAdaptive;
   t.req.with_paths = true;

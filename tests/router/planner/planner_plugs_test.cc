@@ -20,19 +20,6 @@ const std::vector<float>& Caps() {
   return caps;
 }
 
-// A motorway at latitude 49 from lon 8.0 (A) over 8.5 (B) to 9.0 (C), ~73 km, with the stations
-// given near B.
-RoadNetwork Line(const std::vector<StationInput>& stations) {
-  RoadInput in;
-  const uint32_t a = in.AddNode({49.0, 8.0}), b = in.AddNode({49.0, 8.5}), c = in.AddNode({49.0, 9.0});
-  in.AddWay({a, b}, RoadClass::kMotorway, Direction::kBoth, 130);
-  in.AddWay({b, c}, RoadClass::kMotorway, Direction::kBoth, 130);
-  absl::StatusOr<RoadNetwork> n =
-      BuildNetwork(in, stations, *BuiltinProfile("autobahn"), PaperEnergyModel(), {}, nullptr);
-  REQUIRE(n.ok());
-  return *std::move(n);
-}
-
 StationInput Station(const char* name, LatLon at, std::vector<ChargePointInput> plugs) {
   StationInput s;
   s.source_id = name;
@@ -131,8 +118,8 @@ TEST_CASE("Vehicle presets list their connectors", "[planner][plugs]") {
 
 TEST_CASE("Planner: a car stops only where a point fits, at that point's power", "[planner][plugs]") {
   const RoadNetwork network =
-      Line({Station("ccs", {49.001, 8.5}, {{kConnectorCcs, 150, 2}}),
-            Station("mixed", {48.999, 8.5}, {{kConnectorChademo, 50, 1}, {kConnectorType2, 22, 1}})});
+      testing::MotorwayLine({Station("ccs", {49.001, 8.5}, {{kConnectorCcs, 150, 2}}),
+                             Station("mixed", {48.999, 8.5}, {{kConnectorChademo, 50, 1}, {kConnectorType2, 22, 1}})});
   auto f = testing::PrepareRouting(network, Caps(), "planner_plugs_fit");
   REQUIRE(f != nullptr);
   const RoadNetworkView& n = f->data.network;
@@ -180,7 +167,8 @@ TEST_CASE("Planner: a car stops only where a point fits, at that point's power",
 }
 
 TEST_CASE("CheckNetwork: plug groups must fit their stations", "[planner][plugs]") {
-  RoadNetwork n = Line({Station("a", {49.001, 8.5}, {{kConnectorCcs, 150, 2}, {kConnectorType2, 22, 3}})});
+  RoadNetwork n =
+      testing::MotorwayLine({Station("a", {49.001, 8.5}, {{kConnectorCcs, 150, 2}, {kConnectorType2, 22, 3}})});
   REQUIRE(n.plug_points.size() == 2);
   CHECK(CheckNetwork(View(n)).empty());
   RoadNetwork bad = n;
@@ -208,7 +196,7 @@ TEST_CASE("Planner: points of unknown connectors fit every car", "[planner][plug
   StationInput unknown = Station("unknown", {49.001, 8.5}, {});
   unknown.points = 2;
   unknown.max_kw = 50;
-  auto f = testing::PrepareRouting(Line({unknown}), Caps(), "planner_plugs_unknown");
+  auto f = testing::PrepareRouting(testing::MotorwayLine({unknown}), Caps(), "planner_plugs_unknown");
   REQUIRE(f != nullptr);
   Planner planner(f->data);
   const Vehicle car = Car(kConnectorChademo, 6.6, 46);

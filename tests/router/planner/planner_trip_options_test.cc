@@ -33,37 +33,10 @@ std::unique_ptr<Fixture> Prepare(const RoadNetwork& network, const std::string& 
   return f;
 }
 
-// A motorway west to east at latitude 49 from lon 8.0 (A) over 8.5 (B) to 9.0 (C, ~73 km), with
-// the given stations (as in planner_test.cc).
-RoadNetwork Line(const std::vector<StationInput>& stations) {
-  RoadInput in;
-  const uint32_t a = in.AddNode({49.0, 8.0}), b = in.AddNode({49.0, 8.5}), c = in.AddNode({49.0, 9.0});
-  in.AddWay({a, b}, RoadClass::kMotorway, Direction::kBoth, 130);
-  in.AddWay({b, c}, RoadClass::kMotorway, Direction::kBoth, 130);
-  absl::StatusOr<RoadNetwork> n =
-      BuildNetwork(in, stations, *BuiltinProfile("autobahn"), PaperEnergyModel(), {}, nullptr);
-  REQUIRE(n.ok());
-  return *std::move(n);
-}
-
-// The road node (not a station's) nearest to p.
-uint32_t NodeAt(const RoadNetworkView& n, LatLon p) {
-  std::vector<bool> is_station(n.node_count(), false);
-  for (uint32_t s : n.station_node) is_station[s] = true;
-  const FixedLatLon fp = ToFixed(p);
-  uint32_t best = 0;
-  double best_d = HUGE_VAL;
-  for (uint32_t v = 0; v < n.node_count(); ++v) {
-    const double dlat = n.node_coord[v].lat - fp.lat, dlon = n.node_coord[v].lon - fp.lon;
-    if (const double d = dlat * dlat + dlon * dlon; !is_station[v] && d < best_d) best_d = d, best = v;
-  }
-  return best;
-}
-
 PlanRequest LineRequest(const RoadNetworkView& n, double battery_kwh, Strategy strategy) {
   PlanRequest req;
-  req.origin = NodeAt(n, {49.0, 8.0});
-  req.destination = NodeAt(n, {49.0, 9.0});
+  req.origin = testing::RoadNodeNear(n, {49.0, 8.0});
+  req.destination = testing::RoadNodeNear(n, {49.0, 9.0});
   req.departure_s = 1000;
   req.vehicle = GenericVehicle(battery_kwh);
   req.strategy = strategy;
@@ -81,9 +54,9 @@ Plan MustPlan(Planner& planner, const PlanRequest& req, const WaitingOracle& ora
 TEST_CASE("Trip options: stop_overhead_s adds n_stops x overhead to a fixed plan", "[planner][trip]") {
   // One station (one stop) and two stations 24 km apart with a 6 kWh car (two stops): the stop
   // sequence cannot change, so the overhead must add exactly n x overhead.
-  const RoadNetwork one = Line({{"b", "", "", {49.001, 8.5}, 2, 50}});
+  const RoadNetwork one = testing::MotorwayLine({{"b", "", "", {49.001, 8.5}, 2, 50}});
   const RoadNetwork two =
-      Line({{"first", "", "", {49.0005, 8.33}, 2, 50}, {"second", "", "", {49.0005, 8.66}, 2, 150}});
+      testing::MotorwayLine({{"first", "", "", {49.0005, 8.33}, 2, 50}, {"second", "", "", {49.0005, 8.66}, 2, 150}});
   for (const auto& [network, battery, stops] : {std::tuple{&one, 9.0, 1}, std::tuple{&two, 6.0, 2}}) {
     auto f = Prepare(*network, "overhead" + std::to_string(stops));
     Planner planner(f->data);
@@ -124,7 +97,7 @@ TEST_CASE("Trip options: stop_overhead_s adds n_stops x overhead to a fixed plan
 }
 
 TEST_CASE("Trip options: min_arrival_soc, min_charger_arrival_soc and end_soc bound the plan", "[planner][trip]") {
-  const RoadNetwork network = Line({{"b", "", "", {49.001, 8.5}, 2, 50}});
+  const RoadNetwork network = testing::MotorwayLine({{"b", "", "", {49.001, 8.5}, 2, 50}});
   auto f = Prepare(network, "soc_targets");
   Planner planner(f->data);
   const RoadNetworkView& n = f->data.network;
@@ -192,7 +165,7 @@ TEST_CASE("Trip options: min_arrival_soc, min_charger_arrival_soc and end_soc bo
 }
 
 TEST_CASE("Trip options: aux power raises a fixed route's energy by a x T", "[planner][trip]") {
-  const RoadNetwork network = Line({{"b", "", "", {49.001, 8.5}, 2, 50}});
+  const RoadNetwork network = testing::MotorwayLine({{"b", "", "", {49.001, 8.5}, 2, 50}});
   auto f = Prepare(network, "aux_direct");
   Planner planner(f->data);
   // The fastest route stays on the Pareto set whatever the extras (nothing is faster), so the
@@ -362,12 +335,12 @@ TEST_CASE("Trip options: a via costs what the two sub-trips cost", "[planner][tr
 
   // By hand on the line: a big battery and the fastest strategy drive each part's fastest route,
   // so a via costs T(A, via) + dwell + T(via, C), which is at least T(A, C).
-  const RoadNetwork line = Line({});
+  const RoadNetwork line = testing::MotorwayLine({});
   auto f = Prepare(line, "vias_line");
   Planner planner(f->data);
   ParetoRouter router(f->data);
   PlanRequest req = LineRequest(f->data.network, 200, Strategy::kFastest);
-  const uint32_t b = NodeAt(f->data.network, {49.0, 8.5});
+  const uint32_t b = testing::RoadNodeNear(f->data.network, {49.0, 8.5});
   req.vias = {{b, std::nullopt, 900}};
   const Plan trip = MustPlan(planner, req);
   const double want = static_cast<double>(router.Routes(req.origin, b).front().cost.time_ms +
@@ -382,7 +355,7 @@ TEST_CASE("Trip options: a via costs what the two sub-trips cost", "[planner][tr
 }
 
 TEST_CASE("Trip options: a via at a station can serve as the stop", "[planner][trip][vias]") {
-  const RoadNetwork network = Line({{"b", "", "", {49.001, 8.5}, 2, 50}});
+  const RoadNetwork network = testing::MotorwayLine({{"b", "", "", {49.001, 8.5}, 2, 50}});
   auto f = Prepare(network, "via_station");
   Planner planner(f->data);
   for (Strategy s : testing::kStrategies) {

@@ -60,6 +60,8 @@ class CsdbOracle final : public WaitingOracle {
   // time). Kept at 64 so that plans stay those of the batched search in both modes; the
   // questions differ in number (the planner skips candidates that cannot win), not in answers.
   size_t PreferredBatch() const override { return kPreferredBatch; }
+  // With profiles, after the first question (before it, and in batch mode, a question is a call).
+  bool AnswersLocally() const override { return mode_ == Mode::kProfiles; }
   static constexpr size_t kPreferredBatch = 64;
 
   // The first error (prefixed with what failed); ok while every call succeeded.

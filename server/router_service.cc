@@ -193,6 +193,7 @@ void FillStats(const PlanStats& s, double search_ms, uint64_t csdb_calls, router
   out->set_search_ms(search_ms);
   out->set_pareto_queries(s.pareto_queries);
   out->set_exact_evaluations(s.exact_evaluations);
+  out->set_cut_evaluations(s.cut_evaluations);
   out->set_expanded(s.expanded);
   out->set_oracle_queries(s.oracle_queries);
   out->set_oracle_batches(s.oracle_batches);

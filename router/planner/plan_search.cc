@@ -233,7 +233,7 @@ absl::Status Planner::PlanSearch::EvaluateEstimates(const PlannerOpenList::Entry
   uint32_t head = top.node, parent = top.parent;
   for (size_t taken = 0;;) {
     const Expansion e = ExpansionOf(parent);
-    exact_routes_ = EdgeRoutes(parent, head, e.budget, false, TimeCapMs(e, head, labels_[head].g));
+    exact_routes_ = ExactRoutes(e, head);
     if (!interrupted_.ok()) return interrupted_;
     ++stats_.exact_evaluations;
     Collect(e, head, exact_routes_, false, labels_[head].g);
@@ -359,7 +359,7 @@ void Planner::PlanSearch::AddEdges(const Expansion& e, uint64_t dest_energy, uin
 // Without lazy evaluation: the edge e.u -> w on its Pareto set. An interrupt shows in
 // interrupted_, which Expand checks once all edges are collected.
 void Planner::PlanSearch::EvaluateExactly(const Expansion& e, uint32_t w) {
-  exact_routes_ = EdgeRoutes(e.u, w, e.budget, false, TimeCapMs(e, w, labels_[w].g));
+  exact_routes_ = ExactRoutes(e, w);
   ++stats_.exact_evaluations;
   Collect(e, w, exact_routes_, false, labels_[w].g);
 }
@@ -377,6 +377,51 @@ Planner::PlanSearch::Expansion Planner::PlanSearch::ExpansionOf(uint32_t u) cons
   if (e.at_station) e.ready_s += request_.stop_overhead_s;  // plugging in, paying
   e.from_node = e.at_station ? planner_.station_nodes_[u] : origin_node_;
   return e;
+}
+
+// The edge e.u -> w's routes for Collect at w's label: its Pareto set, cut at the longest drive
+// that could still matter (TimeCapMs). When the oracle answers locally, each route the search
+// finds tells the label it would give w (LabelOf), and the cut falls to the best of them: a
+// slower route's label is at least its drive time, so it cannot beat that one (nor tie it, as it
+// would come after it). Not with consumption extras (their energies are set after the search,
+// which may drop the route that set the cut) nor the economic strategy (it keeps the last route).
+std::vector<ParetoRoute> Planner::PlanSearch::ExactRoutes(const Expansion& e, uint32_t w) {
+  const double limit = labels_[w].g;
+  if (extras_ || request_.strategy == Strategy::kEconomic || !oracle_.AnswersLocally()) {
+    return EdgeRoutes(e.u, w, e.budget, false, TimeCapMs(e, w, limit));
+  }
+  const uint64_t first_cap = TimeCapMs(e, w, limit);
+  double best = limit;
+  bool cut = false;
+  const TimeCapUpdate tighten = [&](const Cost& c) {
+    // Collect keeps the fastest strategy's first route only.
+    best = request_.strategy == Strategy::kFastest ? -kInf : std::min(best, LabelOf(e, w, c));
+    const uint64_t cap = request_.strategy == Strategy::kFastest ? c.time_ms : TimeCapMs(e, w, best);
+    cut = cut || cap < first_cap;
+    return cap;
+  };
+  std::vector<ParetoRoute> routes = EdgeRoutes(e.u, w, e.budget, false, first_cap, tighten);
+  if (cut) ++stats_.cut_evaluations;
+  return routes;
+}
+
+// The label Collect and Flush would give w from the route `cost` of the edge e.u -> w (kInf when
+// they would drop it; no limit applied), with the oracle asked for that route's wait alone.
+double Planner::PlanSearch::LabelOf(const Expansion& e, uint32_t w, const Cost& cost) {
+  const double g_ready = e.ready_s - request_.departure_s;
+  const double drive_s = Seconds(cost.time_ms);
+  const double used = Kwh(cost.energy_mwh) / cap_;
+  const double target = ChargeTarget(e, w, used);
+  if (std::isnan(target)) return kInf;
+  const double charge_s = e.at_station ? Curve(e.u).SecondsToCharge(e.soc_in, target) : 0;
+  if (!std::isfinite(charge_s)) return kInf;
+  if (w >= station_count_) return g_ready + charge_s + drive_s;
+  const WaitQuery query{w, e.ready_s + charge_s + drive_s};
+  double wait = 0;
+  oracle_.ExpectedWait(std::span<const WaitQuery>(&query, 1), std::span<double>(&wait, 1));
+  ++stats_.oracle_queries;
+  const double placeholder = Curve(w).SecondsToFull(target - used);
+  return g_ready + charge_s + drive_s + std::max(0.0, wait) + (std::isfinite(placeholder) ? placeholder : 0);
 }
 
 // Two reasons to stop an edge's search at a drive time, each a millisecond over against rounding:
@@ -554,7 +599,8 @@ std::string Planner::PlanSearch::TargetsNote() const {
 }
 
 std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t to, uint64_t budget_mwh,
-                                                         bool with_paths, uint64_t max_time_ms) {
+                                                         bool with_paths, uint64_t max_time_ms,
+                                                         const TimeCapUpdate& tighten) {
   ++stats_.pareto_queries;
   ParetoRouter& router = planner_.router_;
   const std::vector<StationTreesView>& trees = planner_.data_.trees;
@@ -578,10 +624,10 @@ std::vector<ParetoRoute> Planner::PlanSearch::EdgeRoutes(uint32_t from, uint32_t
     routes = router.RoutesToTrees(from, destination_trees_, budget_mwh);
   } else if (from == origin() && to != destination()) {
     // Every leg out of the origin shares its source: one pair of bound sweeps from it serves them.
-    routes = router.RoutesFromSource(origin_node_, NodeOf(to), budget_mwh, max_time_ms, with_paths);
+    routes = router.RoutesFromSource(origin_node_, NodeOf(to), budget_mwh, max_time_ms, with_paths, tighten);
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   } else {
-    routes = router.Routes(NodeOf(from), NodeOf(to), budget_mwh, 0, with_paths, max_time_ms);
+    routes = router.Routes(NodeOf(from), NodeOf(to), budget_mwh, 0, with_paths, max_time_ms, tighten);
     if (!router.interrupted().ok()) interrupted_ = router.interrupted();
   }
   std::erase_if(routes, [&](const ParetoRoute& r) { return r.cost.energy_mwh > budget_mwh; });

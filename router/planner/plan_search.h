@@ -105,7 +105,10 @@ class Planner::PlanSearch {
   // Energies are the vehicle's (with its consumption extras, if any). With `max_time_ms`, at least
   // its routes of at most that time (see TimeCapMs).
   std::vector<ParetoRoute> EdgeRoutes(uint32_t from, uint32_t to, uint64_t budget_mwh, bool with_paths,
-                                      uint64_t max_time_ms = kInfDistance);
+                                      uint64_t max_time_ms = kInfDistance, const TimeCapUpdate& tighten = {});
+  // EdgeRoutes for weighing the edge e.u -> w exactly, cut where its routes stop mattering.
+  std::vector<ParetoRoute> ExactRoutes(const Expansion& e, uint32_t w);
+  double LabelOf(const Expansion& e, uint32_t w, const Cost& cost);
   // The longest drive on the edge e.u -> w whose label could still matter, given w's limit.
   uint64_t TimeCapMs(const Expansion& e, uint32_t w, double limit) const;
   // The consumption extras on B(v) routes: each route's energy adjusted, those beyond the budget

@@ -39,12 +39,17 @@ class WaitingOracle {
   // How many lazy edges the planner should evaluate per call. A remote oracle pays a round trip
   // per call, so fewer, larger batches win even though some evaluated edges turn out unneeded.
   virtual size_t PreferredBatch() const { return 1; }
+  // Whether a single question costs no more than a local lookup (no round trip): the planner then
+  // asks for the wait of a leg's route while its search is still running, to stop that search
+  // short of routes too slow to matter (docs/planner.md "How it plans").
+  virtual bool AnswersLocally() const { return false; }
 };
 
 // No queues anywhere: for planning without a station database.
 class ZeroOracle final : public WaitingOracle {
  public:
   void ExpectedWait(std::span<const WaitQuery> queries, std::span<double> wait_s) const override;
+  bool AnswersLocally() const override { return true; }
 };
 
 enum class Strategy {
@@ -131,6 +136,7 @@ struct PlanStats {
   uint64_t expanded = 0;           // A* nodes taken from the open list
   uint64_t pareto_queries = 0;     // Pareto route sets computed
   uint64_t exact_evaluations = 0;  // edges weighed on their Pareto sets
+  uint64_t cut_evaluations = 0;    // of those, searches a found route's label stopped early
   uint64_t routes_considered = 0;  // weighed with the charging model
   uint64_t oracle_queries = 0;     // single (station, time) questions asked
   uint64_t oracle_batches = 0;
@@ -170,6 +176,11 @@ class Planner {
   // when it stopped the search; otherwise a plan, which may be kUnreachable with a reason. The
   // search is bounded: each station is expanded at most once.
   absl::StatusOr<Plan> PlanTrip(const PlanRequest& request, const WaitingOracle& oracle);
+
+  // The search for legs out of the origin and into the destination where no precomputed set
+  // holds them (ParetoRouter::NodePairSearch; by default the data set's kind decides). For tests
+  // that want BOA* on networks too small to keep a core.
+  void set_node_pair_search(ParetoRouter::NodePairSearch search) { router_.set_node_pair_search(search); }
 
  private:
   // One PlanTrip's search state and steps (router/planner/plan_search.h).

@@ -59,32 +59,35 @@ void BoaStarSearch::LowerBounds(uint32_t target, bool energy, uint64_t limit, st
 std::vector<ParetoPath> BoaStarSearch::Run(uint32_t source, uint32_t target, uint64_t energy_budget_mwh) {
   LowerBounds(target, true, energy_budget_mwh, &h_energy_);
   LowerBounds(target, false, kInfDistance, &h_time_);
-  return Search<false>(source, target, energy_budget_mwh, h_time_, h_energy_, kInfDistance);
+  return Search<false>(source, target, energy_budget_mwh, h_time_, h_energy_, kInfDistance, {});
 }
 
 std::vector<ParetoPath> BoaStarSearch::RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                      std::span<const uint64_t> time_bound,
-                                                     std::span<const uint64_t> energy_bound, uint64_t max_time_ms) {
-  return Search<false>(source, target, energy_budget_mwh, time_bound, energy_bound, max_time_ms);
+                                                     std::span<const uint64_t> energy_bound, uint64_t max_time_ms,
+                                                     const TimeCapUpdate& tighten) {
+  return Search<false>(source, target, energy_budget_mwh, time_bound, energy_bound, max_time_ms, tighten);
 }
 
 std::vector<ParetoPath> BoaStarSearch::RunBackwardWithBounds(uint32_t source, uint32_t target,
                                                              uint64_t energy_budget_mwh,
                                                              std::span<const uint64_t> time_from_source,
                                                              std::span<const uint64_t> energy_from_source,
-                                                             uint64_t max_time_ms) {
-  return Search<true>(target, source, energy_budget_mwh, time_from_source, energy_from_source, max_time_ms);
+                                                             uint64_t max_time_ms, const TimeCapUpdate& tighten) {
+  return Search<true>(target, source, energy_budget_mwh, time_from_source, energy_from_source, max_time_ms, tighten);
 }
 
 template <bool kBackward>
 std::vector<ParetoPath> BoaStarSearch::Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                               std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy,
-                                              uint64_t max_time_ms) {
+                                              uint64_t max_time_ms, const TimeCapUpdate& tighten) {
   std::vector<uint32_t> found;
   const bool packed =
-      PackedOpen::Fits(0, energy_budget_mwh) &&
-      SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, max_time_ms, packed_open_, &found);
-  if (!packed) SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, max_time_ms, wide_open_, &found);
+      PackedOpen::Fits(0, energy_budget_mwh) && SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy,
+                                                                      max_time_ms, tighten, packed_open_, &found);
+  if (!packed) {
+    SearchWith<kBackward>(start, goal, energy_budget_mwh, h_time, h_energy, max_time_ms, tighten, wide_open_, &found);
+  }
   if (!interrupted_.ok()) return {};
   std::vector<ParetoPath> paths;
   for (uint32_t index : found) {
@@ -102,11 +105,12 @@ std::vector<ParetoPath> BoaStarSearch::Search(uint32_t start, uint32_t goal, uin
 template <bool kBackward, typename OpenT>
 bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy,
-                               uint64_t max_time_ms, std::vector<OpenT>& open, std::vector<uint32_t>* found) {
+                               uint64_t max_time_ms, const TimeCapUpdate& tighten, OpenT& open,
+                               std::vector<uint32_t>* found) {
   for (uint32_t v : touched_) settled_energy_[v] = kInfDistance;  // not O(n) per query
   touched_.clear();
   labels_.clear();
-  open.clear();
+  open.Clear();
   found->clear();
   settled_ = 0;
   interrupted_ = absl::OkStatus();
@@ -116,7 +120,7 @@ bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_bu
   // With consistent bounds, f = g + h never decreases along a path, so labels leave the heap in
   // lexicographic f order and every label settled at a node before has no more time there.
   labels_.push_back({{0, 0}, start, kNone, {}});
-  open.push_back(OpenT::Make(h_time[start], h_energy[start], 0));
+  open.Push(h_time[start], h_energy[start], 0);
   const RoadNetworkView& n = network_;
   uint32_t until_poll = kInterruptPollSteps;
   while (!open.empty()) {
@@ -125,18 +129,20 @@ bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_bu
       interrupted_ = interrupt_->Check();
       if (!interrupted_.ok()) return true;
     }
-    std::pop_heap(open.begin(), open.end());
-    const OpenT top = open.back();
-    open.pop_back();
+    const Popped top = open.Pop();
+    // Entries leave in order of f time: past a cap that tightened after they were pushed, so is
+    // every entry left.
+    if (top.f_time > max_time_ms) break;
     const Label label = labels_[top.label];
     const uint32_t v = label.node;
     const uint64_t e = label.cost.energy_mwh;
-    if (e >= settled_energy_[v] || top.energy() >= settled_energy_[goal]) continue;
+    if (e >= settled_energy_[v] || top.f_energy >= settled_energy_[goal]) continue;
     if (settled_energy_[v] == kInfDistance) touched_.push_back(v);
     settled_energy_[v] = e;
     ++settled_;
     if (v == goal) {
       found->push_back(top.label);
+      if (tighten) max_time_ms = std::min(max_time_ms, tighten(label.cost));
       continue;
     }
     const uint32_t first = kBackward ? first_in_[v] : n.first_out[v];
@@ -157,8 +163,7 @@ bool BoaStarSearch::SearchWith(uint32_t start, uint32_t goal, uint64_t energy_bu
         if (f_time > max_time_ms) continue;
         if (!OpenT::Fits(f_time, f_energy)) return false;
         labels_.push_back({c, w, top.label, {a, k}});
-        open.push_back(OpenT::Make(f_time, f_energy, static_cast<uint32_t>(labels_.size() - 1)));
-        std::push_heap(open.begin(), open.end());
+        open.Push(f_time, f_energy, static_cast<uint32_t>(labels_.size() - 1));
       }
     }
   }

@@ -1,13 +1,16 @@
 #ifndef EVROUTE_ROUTER_SEARCH_BOA_STAR_H_
 #define EVROUTE_ROUTER_SEARCH_BOA_STAR_H_
 
+#include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "router/base/interrupt.h"
 #include "router/base/pareto.h"
+#include "router/base/radix_heap.h"
 #include "router/network/metric.h"
 #include "router/network/road_network.h"
 
@@ -22,6 +25,12 @@ namespace evr {
 // exceeds the budget. Same answer as ReferenceParetoSearch, on far fewer labels when source and
 // target are close relative to the network.
 //
+// Called with each path's cost as the search finds it (in order of time); returns the most time
+// a further path may take to be of use to the caller (kInfDistance: any). The search stops short
+// of slower ones: for a caller that keeps one path by a cost that grows with its time, such as
+// the planner's label of a leg. Empty: every path.
+using TimeCapUpdate = std::function<uint64_t(const Cost&)>;
+
 // One object per thread; it keeps its buffers between queries.
 class BoaStarSearch {
  public:
@@ -39,7 +48,7 @@ class BoaStarSearch {
   // labels in order of time plus bound, so it stops short of the rest without changing the part.
   std::vector<ParetoPath> RunWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                         std::span<const uint64_t> time_bound, std::span<const uint64_t> energy_bound,
-                                        uint64_t max_time_ms = kInfDistance);
+                                        uint64_t max_time_ms = kInfDistance, const TimeCapUpdate& tighten = {});
 
   // The same set by BOA* on the reversed arcs, from the target towards the source, with lower
   // bounds on the time and energy from `source` to every node (e.g. the CHs' OneToAll): for many
@@ -47,7 +56,7 @@ class BoaStarSearch {
   std::vector<ParetoPath> RunBackwardWithBounds(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
                                                 std::span<const uint64_t> time_from_source,
                                                 std::span<const uint64_t> energy_from_source,
-                                                uint64_t max_time_ms = kInfDistance);
+                                                uint64_t max_time_ms = kInfDistance, const TimeCapUpdate& tighten = {});
 
   // Polled every kInterruptPollSteps pops; once it reports a stop, Run returns nothing and
   // interrupted() says why until the next run. nullptr (the default): never stops.
@@ -64,25 +73,52 @@ class BoaStarSearch {
     uint32_t parent;  // label index, kNone at the source
     PathStep step;
   };
-  // Open-list entries, popped in lexicographic (f time, f energy) order. std::push_heap makes a
-  // max-heap, so "less" means popped later. Packed: both in one 64-bit key (16-byte entries, one
-  // comparison), when the budget keeps the energy below 2^32 mWh; a time past 2^32 ms (49 days)
-  // makes the search start again wide.
-  struct WideOpen {
+  // Open lists, popped in lexicographic (f time, f energy) order. Packed: both in one 64-bit key
+  // in a radix heap (f never falls along a path with consistent bounds, so the keys are
+  // monotone), when the budget keeps the energy below 2^32 mWh; a time past 2^32 ms (49 days)
+  // makes the search start again with the wide list, a binary heap of both values.
+  struct Popped {
     uint64_t f_time, f_energy;
     uint32_t label;
-    static bool Fits(uint64_t, uint64_t) { return true; }
-    static WideOpen Make(uint64_t t, uint64_t e, uint32_t label) { return {t, e, label}; }
-    uint64_t energy() const { return f_energy; }
-    bool operator<(const WideOpen& o) const { return f_time != o.f_time ? f_time > o.f_time : f_energy > o.f_energy; }
   };
-  struct PackedOpen {
-    uint64_t key;
-    uint32_t label;
+  class PackedOpen {
+   public:
     static bool Fits(uint64_t t, uint64_t e) { return ((t | e) >> 32) == 0; }
-    static PackedOpen Make(uint64_t t, uint64_t e, uint32_t label) { return {t << 32 | e, label}; }
-    uint64_t energy() const { return key & 0xffffffff; }
-    bool operator<(const PackedOpen& o) const { return key > o.key; }
+    void Clear() { heap_.Clear(); }
+    bool empty() const { return heap_.empty(); }
+    void Push(uint64_t t, uint64_t e, uint32_t label) { heap_.Push(t << 32 | e, label); }
+    Popped Pop() {
+      const auto [key, label] = heap_.Pop();
+      return {key >> 32, key & 0xffffffff, label};
+    }
+
+   private:
+    RadixHeap<uint32_t> heap_;
+  };
+  class WideOpen {
+   public:
+    static bool Fits(uint64_t, uint64_t) { return true; }
+    void Clear() { heap_.clear(); }
+    bool empty() const { return heap_.empty(); }
+    void Push(uint64_t t, uint64_t e, uint32_t label) {
+      heap_.push_back({t, e, label});
+      std::push_heap(heap_.begin(), heap_.end());
+    }
+    Popped Pop() {
+      std::pop_heap(heap_.begin(), heap_.end());
+      const Entry top = heap_.back();
+      heap_.pop_back();
+      return {top.f_time, top.f_energy, top.label};
+    }
+
+   private:
+    struct Entry {
+      uint64_t f_time, f_energy;
+      uint32_t label;
+      // std::push_heap makes a max-heap, so "less" means popped later.
+      bool operator<(const Entry& o) const { return f_time != o.f_time ? f_time > o.f_time : f_energy > o.f_energy; }
+    };
+    std::vector<Entry> heap_;
   };
   static constexpr uint32_t kNone = ~uint32_t{0};
 
@@ -91,11 +127,11 @@ class BoaStarSearch {
   template <bool kBackward>
   std::vector<ParetoPath> Search(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh,
                                  std::span<const uint64_t> h_time, std::span<const uint64_t> h_energy,
-                                 uint64_t max_time_ms);
+                                 uint64_t max_time_ms, const TimeCapUpdate& tighten);
   // One search with entries of type OpenT; false when a key did not fit OpenT.
   template <bool kBackward, typename OpenT>
   bool SearchWith(uint32_t start, uint32_t goal, uint64_t energy_budget_mwh, std::span<const uint64_t> h_time,
-                  std::span<const uint64_t> h_energy, uint64_t max_time_ms, std::vector<OpenT>& open,
+                  std::span<const uint64_t> h_energy, uint64_t max_time_ms, const TimeCapUpdate& tighten, OpenT& open,
                   std::vector<uint32_t>* found);
   // Backward Dijkstra from `target` on the least time (or energy) over each arc's alternatives,
   // settling only nodes within `limit` and, for time, only nodes whose energy bound fits the
@@ -109,8 +145,8 @@ class BoaStarSearch {
   std::vector<uint64_t> settled_energy_;  // least energy settled per node
   std::vector<uint32_t> touched_;         // nodes whose settled_energy_ is set
   std::vector<Label> labels_;
-  std::vector<WideOpen> wide_open_;
-  std::vector<PackedOpen> packed_open_;
+  WideOpen wide_open_;
+  PackedOpen packed_open_;
   uint64_t settled_ = 0;
   const Interrupt* interrupt_ = nullptr;
   absl::Status interrupted_;

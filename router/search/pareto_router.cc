@@ -1,6 +1,7 @@
 #include "router/search/pareto_router.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "router/search/reference_search.h"
@@ -56,36 +57,63 @@ void ParetoRouter::MapToBase(uint32_t level, std::vector<PathStep>* steps) const
 }
 
 std::vector<ParetoRoute> ParetoRouter::Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                              double epsilon, bool with_paths, uint64_t max_time_ms) {
-  if (epsilon == 0 && UsesBoaStar()) return BoaRoutes(source, target, energy_budget_mwh, with_paths, max_time_ms);
+                                              double epsilon, bool with_paths, uint64_t max_time_ms,
+                                              const TimeCapUpdate& tighten) {
+  if (epsilon == 0 && UsesBoaStar()) {
+    return BoaRoutes(source, target, energy_budget_mwh, with_paths, max_time_ms, tighten);
+  }
   return ChRoutes(source, target, energy_budget_mwh, epsilon, with_paths);
 }
 
 // Each level's arcs are alternatives of the base arcs, so distances on the least time and the
 // least energy per arc (the two CHs) bound every level from below, consistently.
 std::vector<ParetoRoute> ParetoRouter::BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                                 bool with_paths, uint64_t max_time_ms) {
+                                                 bool with_paths, uint64_t max_time_ms, const TimeCapUpdate& tighten) {
   interrupted_ = absl::OkStatus();
   const TargetBounds& bounds = BoundsTo(target);
+  return LevelRoutes(
+      with_paths, max_time_ms, tighten, [&](BoaStarSearch& boa, uint64_t cap, const TimeCapUpdate& update) {
+        return boa.RunWithBounds(source, target, energy_budget_mwh, bounds.time, bounds.energy, cap, update);
+      });
+}
+
+// A level's routes beyond a time cap cannot dominate the others' routes within it, so the merged
+// set cut at the cap is the merge of the cut sets. A cap that `tighten` lowers holds for every
+// level (it says which times are of no use to the caller), provided the route that set it is in
+// the merged set: when another level's route dominates it, the levels run again without tighten.
+template <typename Run>
+std::vector<ParetoRoute> ParetoRouter::LevelRoutes(bool with_paths, uint64_t max_time_ms, const TimeCapUpdate& tighten,
+                                                   Run run) {
   std::vector<ParetoRoute> routes;
-  for (uint32_t level = 0; level < levels_.size(); ++level) {
+  uint64_t cap = max_time_ms;
+  std::optional<ParetoRoute> capped_by;  // the route that set the cap last, if tighten did
+  uint32_t level = 0;
+  const TimeCapUpdate update = [&](const Cost& c) {
+    if (const uint64_t t = tighten(c); t < cap) cap = t, capped_by = ParetoRoute{c, level, {}};
+    return cap;
+  };
+  for (; level < levels_.size(); ++level) {
     BoaStarSearch& boa = Boa(level);
-    std::vector<ParetoPath> paths =
-        boa.RunWithBounds(source, target, energy_budget_mwh, bounds.time, bounds.energy, max_time_ms);
-    if (!boa.interrupted().ok()) {
-      interrupted_ = boa.interrupted();
-      return {};
-    }
-    for (ParetoPath& p : paths) {
+    for (ParetoPath& p : run(boa, cap, tighten ? update : TimeCapUpdate{})) {
       ParetoRoute r{p.cost, level, {}};
       if (with_paths) {
-        r.steps = std::move(p.steps);
+        r.steps = std::move(p.steps);  // from the source on, in either direction of search
         MapToBase(level, &r.steps);
       }
       routes.push_back(std::move(r));
     }
+    if (!boa.interrupted().ok()) {
+      interrupted_ = boa.interrupted();
+      return {};
+    }
   }
-  return MergeLevels(std::move(routes));
+  routes = MergeLevels(std::move(routes));
+  if (capped_by.has_value() && levels_.size() > 1 &&
+      std::none_of(routes.begin(), routes.end(),
+                   [&](const ParetoRoute& r) { return r.level == capped_by->level && r.cost == capped_by->cost; })) {
+    return LevelRoutes(with_paths, max_time_ms, {}, run);
+  }
+  return routes;
 }
 
 const ParetoRouter::TargetBounds& ParetoRouter::BoundsTo(uint32_t target) {
@@ -101,7 +129,8 @@ const ParetoRouter::TargetBounds& ParetoRouter::BoundsTo(uint32_t target) {
 // A level's routes beyond max_time_ms cannot dominate the others' routes within it, so the merged
 // set cut at max_time_ms is the merge of the cut sets.
 std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                                        uint64_t max_time_ms, bool with_paths) {
+                                                        uint64_t max_time_ms, bool with_paths,
+                                                        const TimeCapUpdate& tighten) {
   if (!UsesBoaStar()) return ChRoutes(source, target, energy_budget_mwh, 0, with_paths);
   interrupted_ = absl::OkStatus();
   if (bounds_source_ != source) {
@@ -109,24 +138,10 @@ std::vector<ParetoRoute> ParetoRouter::RoutesFromSource(uint32_t source, uint32_
     source_energy_ = energy_query_.OneToAll(source);
     bounds_source_ = source;
   }
-  std::vector<ParetoRoute> routes;
-  for (uint32_t level = 0; level < levels_.size(); ++level) {
-    BoaStarSearch& boa = Boa(level);
-    for (ParetoPath& p :
-         boa.RunBackwardWithBounds(source, target, energy_budget_mwh, source_time_, source_energy_, max_time_ms)) {
-      ParetoRoute r{p.cost, level, {}};
-      if (with_paths) {
-        r.steps = std::move(p.steps);  // the backward search gives them from the source on
-        MapToBase(level, &r.steps);
-      }
-      routes.push_back(std::move(r));
-    }
-    if (!boa.interrupted().ok()) {
-      interrupted_ = boa.interrupted();
-      return {};
-    }
-  }
-  return MergeLevels(std::move(routes));
+  return LevelRoutes(
+      with_paths, max_time_ms, tighten, [&](BoaStarSearch& boa, uint64_t cap, const TimeCapUpdate& update) {
+        return boa.RunBackwardWithBounds(source, target, energy_budget_mwh, source_time_, source_energy_, cap, update);
+      });
 }
 
 std::vector<ParetoRoute> ParetoRouter::ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,

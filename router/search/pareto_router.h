@@ -39,15 +39,19 @@ class ParetoRouter {
   // (upward + core searches), as node_pair_search() says; epsilon > 0 always takes the Pareto CH.
   // With `max_time_ms`, at least the set's routes of at most that time (BOA* stops short of the
   // rest; the Pareto CH gives the whole set): for callers that have no use for slower routes.
+  // With `tighten`, that cap falls as the routes come in (see TimeCapUpdate): at least the set's
+  // routes of at most the last cap it gave.
   std::vector<ParetoRoute> Routes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh = kInfDistance,
-                                  double epsilon = 0, bool with_paths = false, uint64_t max_time_ms = kInfDistance);
+                                  double epsilon = 0, bool with_paths = false, uint64_t max_time_ms = kInfDistance,
+                                  const TimeCapUpdate& tighten = {});
 
   // The same set as Routes() (exact) for many queries out of one source, such as a planner's
   // legs from its origin: BOA* runs backward from the target with bounds from the source, whose
   // two one-to-all sweeps are made once per source and kept (so the path of the plan's first leg
-  // costs no new sweep either).
+  // costs no new sweep either). `max_time_ms` and `tighten` as for Routes().
   std::vector<ParetoRoute> RoutesFromSource(uint32_t source, uint32_t target, uint64_t energy_budget_mwh,
-                                            uint64_t max_time_ms = kInfDistance, bool with_paths = false);
+                                            uint64_t max_time_ms = kInfDistance, bool with_paths = false,
+                                            const TimeCapUpdate& tighten = {});
 
   // kAuto: BOA* when a level's Pareto CH kept a core (its searches then spend their time in the
   // core's dense label sets), else the Pareto CH (fully contracted, microseconds).
@@ -101,7 +105,10 @@ class ParetoRouter {
   std::vector<ParetoRoute> ChRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, double epsilon,
                                     bool with_paths);
   std::vector<ParetoRoute> BoaRoutes(uint32_t source, uint32_t target, uint64_t energy_budget_mwh, bool with_paths,
-                                     uint64_t max_time_ms);
+                                     uint64_t max_time_ms, const TimeCapUpdate& tighten);
+  // Every level's BOA* by `run(search, cap, update)`, merged (see the definition).
+  template <typename Run>
+  std::vector<ParetoRoute> LevelRoutes(bool with_paths, uint64_t max_time_ms, const TimeCapUpdate& tighten, Run run);
   BoaStarSearch& Boa(uint32_t level);
   std::vector<ParetoRoute> TreeRoutes(uint32_t from_station, uint32_t to_station, bool with_paths,
                                       uint64_t energy_budget_mwh);

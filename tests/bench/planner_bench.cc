@@ -32,6 +32,7 @@ class SyntheticOracle final : public WaitingOracle {
       wait_s[i] = 2400.0 * busy * static_cast<double>((queries[i].station * 2654435761u) % 100) / 100.0;
     }
   }
+  bool AnswersLocally() const override { return true; }
 };
 
 int BenchPlanner(const std::vector<std::string>& args) {
@@ -112,7 +113,7 @@ int BenchPlanner(const std::vector<std::string>& args) {
     for (Strategy strategy : strategies) {
       std::vector<double> ms, cpu_ms;
       std::vector<std::pair<double, size_t>> by_time;  // (ms, trip), for the slowest on stderr
-      double evaluations = 0, expanded = 0, considered = 0, total_h = 0;
+      double evaluations = 0, cut = 0, expanded = 0, considered = 0, total_h = 0;
       int reachable = 0;
       for (size_t i = 0; i < requests.size(); ++i) {
         if (only_trip >= 0 && i != static_cast<size_t>(only_trip)) continue;
@@ -138,6 +139,7 @@ int BenchPlanner(const std::vector<std::string>& args) {
         if (!plan.ok() || plan->status != PlanStatus::kOk) continue;
         ++reachable;
         evaluations += static_cast<double>(plan->stats.exact_evaluations);
+        cut += static_cast<double>(plan->stats.cut_evaluations);
         expanded += static_cast<double>(plan->stats.expanded);
         considered += static_cast<double>(plan->stats.routes_considered);
         total_h += plan->total_s / 3600;
@@ -159,6 +161,7 @@ int BenchPlanner(const std::vector<std::string>& args) {
       Figure("plan cpu p99 " + name, Percentile(cpu_ms, 99), "ms");
       Figure("plan reachable " + name, reachable, "");
       Figure("plan exact evaluations mean " + name, evaluations / std::max(1, reachable), "");
+      Figure("plan cut evaluations mean " + name, cut / std::max(1, reachable), "");
       Figure("plan expanded mean " + name, expanded / std::max(1, reachable), "");
       Figure("plan routes considered mean " + name, considered / std::max(1, reachable), "");
       Figure("plan total time mean " + name, total_h / std::max(1, reachable), "h");

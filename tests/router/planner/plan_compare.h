@@ -23,6 +23,7 @@ class HashOracle final : public WaitingOracle {
           300;
     }
   }
+  bool AnswersLocally() const override { return true; }
 };
 
 // Same stops, same charging, same times: == on doubles, since both searches do the same arithmetic.

@@ -121,6 +121,50 @@ TEST_CASE("BOA*: a time cap cuts the set at that time exactly", "[boa]") {
   CHECK(cut > 0);  // some caps did cut
 }
 
+// A cap that falls as paths are found (as the planner's label of a leg makes it): the search gives
+// the set's paths in order of time up to the last cap, forward and backward. The callback sees
+// each path once, in order, and nothing past a cap it gave.
+TEST_CASE("BOA*: a cap tightened by the paths found cuts the set there", "[boa]") {
+  const RoadNetwork n = testing::RandomNetwork(10, 14);
+  const RoadNetworkView v = View(n);
+  BoaStarSearch search(v);
+  std::mt19937 rng(92);
+  std::uniform_int_distribution<uint32_t> node(0, v.node_count() - 1);
+  const std::vector<uint64_t> zero(v.node_count(), 0);
+  size_t cut = 0;
+  for (int i = 0; i < 40; ++i) {
+    const uint32_t s = node(rng), t = node(rng);
+    const std::vector<Cost> full = testing::PathCosts(search.Run(s, t, 4'000'000));
+    const std::vector<uint64_t> time = FromSource(v, s, false), energy = FromSource(v, s, true);
+    // A made-up use whose worth of a path grows with time and falls with energy: the least of
+    // time + energy / slope over the paths seen.
+    for (const uint64_t slope : {uint64_t{1}, uint64_t{20}, uint64_t{400}}) {
+      for (const bool backward : {false, true}) {
+        INFO("pair " << s << " -> " << t << ", slope " << slope << (backward ? ", backward" : ""));
+        std::vector<Cost> seen;
+        uint64_t cap = kInfDistance;
+        const TimeCapUpdate tighten = [&](const Cost& c) {
+          CHECK(c.time_ms <= cap);
+          if (!seen.empty()) CHECK(seen.back().time_ms < c.time_ms);
+          seen.push_back(c);
+          return cap = std::min(cap, c.time_ms + c.energy_mwh / slope);
+        };
+        const std::vector<Cost> got = testing::PathCosts(
+            backward ? search.RunBackwardWithBounds(s, t, 4'000'000, time, energy, kInfDistance, tighten)
+                     : search.RunWithBounds(s, t, 4'000'000, zero, zero, kInfDistance, tighten));
+        std::vector<Cost> want;
+        for (const Cost& c : full) {
+          if (c.time_ms <= cap) want.push_back(c);
+        }
+        CHECK(got == want);
+        CHECK(seen == got);
+        cut += full.size() - got.size();
+      }
+    }
+  }
+  CHECK(cut > 0);  // some caps did cut
+}
+
 TEST_CASE("BOA*: source = target and unreachable targets", "[boa]") {
   const RoadNetwork n = testing::RandomNetwork(3, 10);
   BoaStarSearch search(View(n));

@@ -259,7 +259,7 @@ absl::Status Database::EstimateWaits(absl::string_view scenario, std::span<const
 
 absl::Status Database::EstimateWaitProfiles(absl::string_view scenario, std::span<const StationId> stations,
                                             bool use_statistics, TimeMs now, TimeMs until,
-                                            std::vector<WaitProfile>* out) const {
+                                            std::vector<WaitProfile>* out, Connectors car) const {
   if (stations.size() > options_.max_batch) {
     return absl::InvalidArgumentError(
         absl::StrCat(stations.size(), " stations in one call; at most ", options_.max_batch, " are accepted"));
@@ -272,7 +272,7 @@ absl::Status Database::EstimateWaitProfiles(absl::string_view scenario, std::spa
   if (absl::Status s = CheckArrival(until, now, "until"); !s.ok()) return s;
   absl::StatusOr<std::shared_ptr<Scenario>> s = Find(scenario);
   if (!s.ok()) return s.status();
-  (*s)->EstimateWaitProfiles(stations, use_statistics, now, until, out);
+  (*s)->EstimateWaitProfiles(stations, use_statistics, now, until, car, out);
   return absl::OkStatus();
 }
 

@@ -86,8 +86,10 @@ class Database {
   // `until`, which may be at most options().max_horizon after `now` (use Now() for a call's
   // optional clock); out[i] belongs to stations[i]. Evaluated with max(t, now) for t, a profile
   // gives what EstimateWaits answers at this moment.
+  // `car`: the connectors of the car asking (EstimateQuery::connectors; any by default).
   absl::Status EstimateWaitProfiles(absl::string_view scenario, std::span<const StationId> stations,
-                                    bool use_statistics, TimeMs now, TimeMs until, std::vector<WaitProfile>* out) const;
+                                    bool use_statistics, TimeMs now, TimeMs until, std::vector<WaitProfile>* out,
+                                    Connectors car = kAnyConnectors) const;
   absl::StatusOr<Scenario::StationView> ViewStation(absl::string_view scenario, uint32_t station,
                                                     std::optional<TimeMs> now) const;
   absl::StatusOr<std::vector<std::pair<StopKey, StopSpec>>> VehicleStops(absl::string_view scenario,

@@ -4,6 +4,8 @@
 #include <mutex>
 #include <set>
 
+#include "csdb/plugs.h"
+
 namespace evr::csdb {
 namespace {
 
@@ -13,7 +15,11 @@ constexpr DurationMs kStatsChunk = 6 * kMsPerHour;
 
 }  // namespace
 
-Scenario::StationState::StationState(uint32_t points) : busy_until(points, 0), plain(points), with_stats(points) {}
+Scenario::StationState::StationState(std::vector<Connectors> connectors)
+    : point_connectors(std::move(connectors)),
+      busy_until(point_connectors.size(), 0),
+      plain(static_cast<uint32_t>(point_connectors.size())),
+      with_stats(static_cast<uint32_t>(point_connectors.size())) {}
 
 Scenario::Scenario(ScenarioRow options, const std::vector<Station>* stations, std::atomic<uint64_t>* next_order,
                    Submitter submit)
@@ -21,8 +27,14 @@ Scenario::Scenario(ScenarioRow options, const std::vector<Station>* stations, st
 
 Scenario::StationState& Scenario::State(StationId station) {
   auto& slot = state_[station.value()];
-  if (!slot) slot = std::make_unique<StationState>(static_cast<uint32_t>((*stations_)[station.value()].points.size()));
+  if (!slot) slot = std::make_unique<StationState>(PointConnectors(station));
   return *slot;
+}
+
+std::vector<Connectors> Scenario::PointConnectors(StationId station) const {
+  std::vector<Connectors> out;
+  for (const ChargePoint& p : (*stations_)[station.value()].points) out.push_back(p.connectors);
+  return out;
 }
 
 Scenario::StationState* Scenario::FindState(StationId station) {
@@ -59,6 +71,7 @@ void Scenario::Prepare(StationState& st, TimeMs t, bool use_statistics, TimeMs n
     st.plain.ExpireThrough(now);
     while (!st.stops.empty() && st.stops.begin()->first.first <= now) {
       const StopKey key = *st.stops.begin()->second;
+      st.stop_connectors.erase(st.stops.begin()->first.second);
       st.stops.erase(st.stops.begin());
       stops_.erase(key);
       pending_.push_back(DeleteStop{"", key.vehicle, key.trip, key.index});
@@ -76,14 +89,21 @@ void Scenario::Prepare(StationState& st, TimeMs t, bool use_statistics, TimeMs n
   }
 }
 
-Estimate Scenario::EstimateLocked(const StationState* st, TimeMs t, bool use_statistics, TimeMs now) const {
+Estimate Scenario::EstimateLocked(StationId station, const StationState* st, TimeMs t, bool use_statistics, TimeMs now,
+                                  Connectors car) const {
   Estimate e;
   e.arrival = std::max(t, now);
   if (st == nullptr) {
-    e.start = e.arrival;
+    // Nothing known: free, if the car can use a point at all.
+    e.start = car == kAnyConnectors || AnyFits(car, PointConnectors(station)) ? e.arrival : kNever;
   } else {
     const Timeline& line = use_statistics && st->has_stats ? st->with_stats : st->plain;
-    e.start = line.StartTime(e.arrival);
+    if (st->stop_connectors.empty() && !Restricts(car, st->point_connectors)) {
+      e.start = line.StartTime(e.arrival);  // the paper's model: every stop and this car fit every point
+    } else {
+      e.start = MaskedProfile(line, st->point_connectors, st->busy_until, st->stop_connectors, car, e.arrival)
+                    .StartTime(e.arrival);
+    }
   }
   e.in_service = e.start < kNever;
   e.wait = e.in_service ? e.start - e.arrival : 0;
@@ -103,7 +123,8 @@ void Scenario::EstimateWaits(std::span<const EstimateQuery> queries, bool use_st
         ready = false;
         break;
       }
-      (*out)[i] = EstimateLocked(st, queries[i].arrival, use_statistics, now);
+      (*out)[i] =
+          EstimateLocked(queries[i].station, st, queries[i].arrival, use_statistics, now, queries[i].connectors);
     }
     if (ready) return;
   }
@@ -111,18 +132,24 @@ void Scenario::EstimateWaits(std::span<const EstimateQuery> queries, bool use_st
   for (size_t i = 0; i < queries.size(); ++i) {
     StationState* st = FindState(queries[i].station);
     if (st != nullptr) Prepare(*st, std::max(queries[i].arrival, now), use_statistics, now);
-    (*out)[i] = EstimateLocked(st, queries[i].arrival, use_statistics, now);
+    (*out)[i] = EstimateLocked(queries[i].station, st, queries[i].arrival, use_statistics, now, queries[i].connectors);
   }
 }
 
-WaitProfile Scenario::ProfileLocked(const StationState* st, TimeMs until, bool use_statistics) const {
-  if (st == nullptr) return WaitProfile{};  // nothing known: free at every time, as EstimateLocked
+WaitProfile Scenario::ProfileLocked(StationId station, const StationState* st, TimeMs until, bool use_statistics,
+                                    Connectors car) const {
+  if (st == nullptr) {
+    // Nothing known: free at every time, as EstimateLocked, if the car can use a point at all.
+    if (car == kAnyConnectors || AnyFits(car, PointConnectors(station))) return WaitProfile{};
+    return WaitProfile{false, kNever, {}, {}};
+  }
   const Timeline& line = use_statistics && st->has_stats ? st->with_stats : st->plain;
-  return line.Profile(until);
+  if (st->stop_connectors.empty() && !Restricts(car, st->point_connectors)) return line.Profile(until);
+  return MaskedProfile(line, st->point_connectors, st->busy_until, st->stop_connectors, car, until);
 }
 
 void Scenario::EstimateWaitProfiles(std::span<const StationId> stations, bool use_statistics, TimeMs now, TimeMs until,
-                                    std::vector<WaitProfile>* out) {
+                                    Connectors car, std::vector<WaitProfile>* out) {
   const size_t n = stations.empty() ? stations_->size() : stations.size();
   const auto id = [&](size_t i) { return stations.empty() ? static_cast<uint32_t>(i) : stations[i].value(); };
   const TimeMs t = std::max(until, now);
@@ -130,7 +157,8 @@ void Scenario::EstimateWaitProfiles(std::span<const StationId> stations, bool us
   const auto fill = [&] {
     for (size_t i = 0; i < n; ++i) {
       auto it = state_.find(id(i));
-      (*out)[i] = ProfileLocked(it == state_.end() ? nullptr : it->second.get(), t, use_statistics);
+      (*out)[i] =
+          ProfileLocked(StationId(id(i)), it == state_.end() ? nullptr : it->second.get(), t, use_statistics, car);
     }
   };
   {
@@ -170,6 +198,7 @@ void Scenario::InsertStop(const StopKey& key, const StopRecord& rec) {
   st.plain.Insert(rec.arrival, rec.order, rec.duration);
   // Statistical stops for this arrival are generated when a query needs them.
   st.with_stats.Insert(rec.arrival, rec.order, rec.duration);
+  if (Restricts(rec.connectors, st.point_connectors)) st.stop_connectors[rec.order] = rec.connectors;
 }
 
 void Scenario::EraseStop(std::map<StopKey, StopRecord>::iterator it) {
@@ -178,6 +207,7 @@ void Scenario::EraseStop(std::map<StopKey, StopRecord>::iterator it) {
   st.stops.erase({rec.arrival, rec.order});
   st.plain.Erase(rec.arrival, rec.order);
   st.with_stats.Erase(rec.arrival, rec.order);
+  st.stop_connectors.erase(rec.order);
   stops_.erase(it);
 }
 
@@ -192,7 +222,8 @@ uint64_t Scenario::Announce(const std::string& vehicle, const std::string& trip,
     auto it = stops_.find(key);
     if (it != stops_.end()) {
       const StopRecord& old = it->second;
-      if (old.station == spec.station && old.arrival == spec.arrival && old.duration == spec.duration) {
+      if (old.station == spec.station && old.arrival == spec.arrival && old.duration == spec.duration &&
+          old.connectors == spec.connectors) {
         ++result->unchanged;
         continue;
       }
@@ -205,9 +236,10 @@ uint64_t Scenario::Announce(const std::string& vehicle, const std::string& trip,
       continue;
     }
     const uint64_t order = next_order_->fetch_add(1);
-    InsertStop(key, {spec.station, spec.arrival, spec.duration, order});
+    InsertStop(key, {spec.station, spec.arrival, spec.duration, order, spec.connectors});
     touched.push_back(spec.station.value());
-    batch.push_back(StopRow{"", vehicle, trip, spec.index, spec.station.value(), spec.arrival, spec.duration, order});
+    batch.push_back(StopRow{"", vehicle, trip, spec.index, spec.station.value(), spec.arrival, spec.duration, order,
+                            spec.connectors});
     ++result->stored;
   }
   if (replace_trip) {
@@ -326,7 +358,7 @@ uint64_t Scenario::Reset(bool keep_statistics, TimeMs now) {
   pending_.clear();
   if (keep_statistics) {
     for (auto& [id, st] : state_) {
-      auto fresh = std::make_unique<StationState>(st->plain.points());
+      auto fresh = std::make_unique<StationState>(st->point_connectors);
       fresh->learned = st->learned;
       fresh->published = st->published;
       fresh->has_stats = st->has_stats;
@@ -370,7 +402,9 @@ std::vector<std::pair<StopKey, StopSpec>> Scenario::VehicleStops(const std::stri
   std::vector<std::pair<StopKey, StopSpec>> out;
   for (auto it = stops_.lower_bound(StopKey{vehicle, "", 0}); it != stops_.end() && it->first.vehicle == vehicle;
        ++it) {
-    out.push_back({it->first, {it->first.index, it->second.station, it->second.arrival, it->second.duration}});
+    out.push_back(
+        {it->first,
+         {it->first.index, it->second.station, it->second.arrival, it->second.duration, it->second.connectors}});
   }
   return out;
 }
@@ -441,7 +475,8 @@ void Scenario::NotifyWatchers(StationId station, TimeMs now) {
       Watcher& w = watchers_.at(v->second);
       Prepare(*st, arrival, w.use_statistics, now);
       if (!stops_.contains(key)) break;  // expired just now
-      const Estimate e = EstimateLocked(st, arrival, w.use_statistics, now);
+      // What the stop's own car sees: its connectors, as it announced them.
+      const Estimate e = EstimateLocked(station, st, arrival, w.use_statistics, now, stops_.at(key).connectors);
       auto seen = w.reported.find(key);
       if (seen != w.reported.end() && std::abs(e.wait - seen->second) <= w.threshold) continue;
       WaitChange change{key, station, arrival, std::nullopt, e, false};
@@ -468,7 +503,7 @@ void Scenario::RestoreStop(const StopRow& row) {
   std::unique_lock<std::shared_mutex> lock(mu_);
   StopKey key{row.vehicle, row.trip, row.index};
   if (stops_.contains(key)) return;
-  InsertStop(key, {StationId(row.station), row.arrival, row.duration, row.order});
+  InsertStop(key, {StationId(row.station), row.arrival, row.duration, row.order, row.connectors});
 }
 
 }  // namespace evr::csdb

@@ -35,6 +35,8 @@ struct StopSpec {
   StationId station;
   TimeMs arrival = 0;
   DurationMs duration = 0;
+  // The announcing car's connectors: the stop takes only points that fit them (any: every point).
+  Connectors connectors = kAnyConnectors;
 };
 
 struct PointReport {
@@ -45,13 +47,15 @@ struct PointReport {
 struct EstimateQuery {
   StationId station;
   TimeMs arrival = 0;
+  // The asking car's connectors: it waits for the soonest point that fits them (csdb/plugs.h).
+  Connectors connectors = kAnyConnectors;
 };
 
 struct Estimate {
   TimeMs arrival = 0;  // as answered: an arrival before now counts as arriving now
   TimeMs start = 0;
   DurationMs wait = 0;
-  bool in_service = true;  // false: no charge point in service, start and wait are meaningless
+  bool in_service = true;  // false: no (fitting) charge point in service, start and wait are meaningless
 };
 
 // What a watcher is told: a stop of its vehicle whose estimated wait moved by more than its
@@ -102,8 +106,9 @@ class Scenario {
   // What EstimateWaits would answer for every arrival up to `until` at each of `stations` (all
   // stations, by id, when empty), prepared as it prepares (stops through now expire, statistical
   // stops are made up to `until`) and taken under one lock. Arrivals before now count as now.
+  // `car`: the connectors of the car the profiles are for (EstimateQuery::connectors).
   void EstimateWaitProfiles(std::span<const StationId> stations, bool use_statistics, TimeMs now, TimeMs until,
-                            std::vector<WaitProfile>* out);
+                            Connectors car, std::vector<WaitProfile>* out);
 
   struct StationView {
     std::vector<TimeMs> busy_until;  // per point
@@ -136,9 +141,11 @@ class Scenario {
     TimeMs arrival;
     DurationMs duration;
     uint64_t order;
+    Connectors connectors;
   };
   struct StationState {
-    explicit StationState(uint32_t points);
+    explicit StationState(std::vector<Connectors> point_connectors);
+    std::vector<Connectors> point_connectors;  // the station's, per point
     std::vector<TimeMs> busy_until;
     Timeline plain;          // planned stops only
     Timeline with_stats;     // planned + statistical stops
@@ -148,6 +155,9 @@ class Scenario {
     bool has_stats = false;
     TimeMs last_observed = -1;
     std::map<std::pair<TimeMs, uint64_t>, const StopKey*> stops;
+    // The connectors of the planned stops (by order) that cannot use every point here; empty (the
+    // usual case: the paper's model) lets estimates for cars that fit every point use the Timeline.
+    absl::flat_hash_map<uint64_t, Connectors> stop_connectors;
   };
   struct Watcher {
     std::string vehicle;
@@ -162,8 +172,12 @@ class Scenario {
   bool NeedsUpdate(const StationState& st, TimeMs t, bool use_statistics, TimeMs now) const;
   // Expires stops at or before now, extends statistical stops past t: the only changes reads make.
   void Prepare(StationState& st, TimeMs t, bool use_statistics, TimeMs now);
-  Estimate EstimateLocked(const StationState* st, TimeMs t, bool use_statistics, TimeMs now) const;
-  WaitProfile ProfileLocked(const StationState* st, TimeMs until, bool use_statistics) const;
+  // `station` is the one `st` (null: nothing known yet) belongs to.
+  Estimate EstimateLocked(StationId station, const StationState* st, TimeMs t, bool use_statistics, TimeMs now,
+                          Connectors car) const;
+  WaitProfile ProfileLocked(StationId station, const StationState* st, TimeMs until, bool use_statistics,
+                            Connectors car) const;
+  std::vector<Connectors> PointConnectors(StationId station) const;
   void InsertStop(const StopKey& key, const StopRecord& rec);
   void EraseStop(std::map<StopKey, StopRecord>::iterator it);
   void Publish(StationId station, StationState& st);

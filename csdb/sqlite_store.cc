@@ -18,6 +18,7 @@ CREATE TABLE IF NOT EXISTS scenario(
 CREATE TABLE IF NOT EXISTS stop(
   scenario TEXT NOT NULL, vehicle TEXT NOT NULL, trip TEXT NOT NULL, idx INTEGER NOT NULL,
   station INTEGER NOT NULL, arrival_ms INTEGER NOT NULL, duration_ms INTEGER NOT NULL, ord INTEGER NOT NULL,
+  connectors INTEGER NOT NULL DEFAULT 0,
   PRIMARY KEY(scenario, vehicle, trip, idx)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS station_state(
   scenario TEXT NOT NULL, station INTEGER NOT NULL, busy_until BLOB NOT NULL, learned BLOB NOT NULL,
@@ -37,6 +38,16 @@ absl::Status Exec(sqlite3* db, const char* sql) {
     return s;
   }
   return absl::OkStatus();
+}
+
+// A store written before stops had connectors (issue #18 "Plugs") gets the column, "any" for the
+// stops it holds, which is what they meant.
+absl::Status AddStopConnectors(sqlite3* db) {
+  sqlite3_stmt* probe = nullptr;
+  const bool has = sqlite3_prepare_v2(db, "SELECT connectors FROM stop LIMIT 0", -1, &probe, nullptr) == SQLITE_OK;
+  sqlite3_finalize(probe);
+  if (has) return absl::OkStatus();
+  return Exec(db, "ALTER TABLE stop ADD COLUMN connectors INTEGER NOT NULL DEFAULT 0");
 }
 
 // A prepared statement, reset after each use.
@@ -107,6 +118,10 @@ absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string
       return absl::FailedPreconditionError(absl::StrCat("store '", path, "': ", s.message()));
     }
   }
+  if (absl::Status s = AddStopConnectors(db); !s.ok()) {
+    sqlite3_close(db);
+    return absl::FailedPreconditionError(absl::StrCat("store '", path, "': ", s.message()));
+  }
   return std::unique_ptr<SqliteStore>(new SqliteStore(db, std::move(options.on_commit)));
 }
 
@@ -127,11 +142,13 @@ absl::StatusOr<Store::Contents> SqliteStore::Load() {
     while (q.Step()) c.scenarios.push_back({q.Text(0), q.Int(1) != 0, q.Int(2) != 0});
   }
   {
-    Statement q(db_, "SELECT scenario, vehicle, trip, idx, station, arrival_ms, duration_ms, ord FROM stop");
+    Statement q(db_,
+                "SELECT scenario, vehicle, trip, idx, station, arrival_ms, duration_ms, ord, connectors FROM stop");
     if (!q.ok()) return SqlError(db_, "load stops");
     while (q.Step()) {
       c.stops.push_back({q.Text(0), q.Text(1), q.Text(2), static_cast<uint32_t>(q.Int(3)),
-                         static_cast<uint32_t>(q.Int(4)), q.Int(5), q.Int(6), static_cast<uint64_t>(q.Int(7))});
+                         static_cast<uint32_t>(q.Int(4)), q.Int(5), q.Int(6), static_cast<uint64_t>(q.Int(7)),
+                         static_cast<uint8_t>(q.Int(8))});
     }
   }
   {
@@ -237,7 +254,7 @@ absl::Status SqliteStore::Write(const std::vector<std::vector<Mutation>>& batche
   Statement clear_stops(db_, "DELETE FROM stop WHERE scenario = ?");
   Statement clear_stations(db_, "DELETE FROM station_state WHERE scenario = ?");
   Statement clear_live(db_, "UPDATE station_state SET busy_until = x'', last_observed_ms = -1 WHERE scenario = ?");
-  Statement put_stop(db_, "INSERT OR REPLACE INTO stop VALUES(?, ?, ?, ?, ?, ?, ?, ?)");
+  Statement put_stop(db_, "INSERT OR REPLACE INTO stop VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
   Statement delete_stop(db_, "DELETE FROM stop WHERE scenario = ? AND vehicle = ? AND trip = ? AND idx = ?");
   Statement put_station(db_, "INSERT OR REPLACE INTO station_state VALUES(?, ?, ?, ?, ?, ?)");
   absl::Status status;
@@ -265,6 +282,7 @@ absl::Status SqliteStore::Write(const std::vector<std::vector<Mutation>>& batche
                      .Bind(6, s->arrival)
                      .Bind(7, s->duration)
                      .Bind(8, static_cast<int64_t>(s->order))
+                     .Bind(9, int64_t{s->connectors})
                      .Run();
       } else if (const auto* x = std::get_if<DeleteStop>(&m)) {
         status = delete_stop.Bind(1, x->scenario).Bind(2, x->vehicle).Bind(3, x->trip).Bind(4, int64_t{x->index}).Run();

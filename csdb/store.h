@@ -27,7 +27,8 @@ struct StopRow {
   uint32_t station = 0;
   TimeMs arrival = 0;
   DurationMs duration = 0;
-  uint64_t order = 0;  // tie-break among equal arrivals (announcement sequence)
+  uint64_t order = 0;      // tie-break among equal arrivals (announcement sequence)
+  uint8_t connectors = 0;  // the announcing car's (csdb/station.h Connectors; 0: any)
 };
 // The live part of one station in one scenario.
 struct StationRow {

@@ -62,6 +62,8 @@ class Timeline {
     uint64_t order;
     DurationMs duration;
   };
+  // Stop i in (arrival, order) order, i < size().
+  Stop stop(size_t i) const { return {arrival_[i], order_[i], duration_[i]}; }
   // Inserts many at once (one re-simulation); `stops` need not be sorted.
   void InsertMany(std::vector<Stop> stops);
   // Removes every stop whose order is below `order_below` (one re-simulation).

@@ -66,7 +66,17 @@ void FillStation(const csdb::Station& s, csdbpb::Station* out) {
     csdbpb::ChargePoint* cp = out->add_charge_points();
     cp->set_power_kw(p.power_kw);
     cp->set_in_service(true);
+    cp->set_connectors(p.connectors);
   }
+}
+
+// A request's connector bitmask (csdb.proto: the bits of csdb::Connectors, 8 defined).
+absl::StatusOr<csdb::Connectors> ParseConnectors(uint32_t mask) {
+  if (mask > 0xFF) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("connectors must be a bitmask of 1 (Type 2) .. 128 (other), 0..255, got ", mask));
+  }
+  return static_cast<csdb::Connectors>(mask);
 }
 
 void FillEstimate(const csdb::Estimate& e, csdbpb::WaitEstimate* out) {
@@ -295,6 +305,7 @@ grpc::ServerUnaryReactor* CsdbService::AnnounceStops(grpc::CallbackServerContext
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
   EVR_ASSIGN_OR_FINISH(now, ParseNow(req->has_now(), req->now()));
   EVR_CHECK_OR_FINISH(CheckVehicleAndTrip(req->vehicle(), req->trip()));
+  EVR_ASSIGN_OR_FINISH(connectors, ParseConnectors(req->connectors()));
   if (static_cast<size_t>(req->stops_size()) > db_->options().max_batch) {
     reactor->Finish(grpc::Status(
         grpc::StatusCode::INVALID_ARGUMENT,
@@ -308,7 +319,7 @@ grpc::ServerUnaryReactor* CsdbService::AnnounceStops(grpc::CallbackServerContext
     EVR_ASSIGN_OR_FINISH(arrival, Prefixed(ParseTime(p.arrival_time(), "arrival_time"), "stop", p.index()));
     EVR_ASSIGN_OR_FINISH(
         duration, Prefixed(csdb::DurationFromSeconds(p.charging_duration(), "charging_duration"), "stop", p.index()));
-    stops.push_back({p.index(), csdb::StationId(station), arrival, duration});
+    stops.push_back({p.index(), csdb::StationId(station), arrival, duration, connectors});
   }
   csdb::AnnounceResult result;
   absl::StatusOr<csdb::Written> written =
@@ -415,6 +426,7 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaits(grpc::CallbackServerContext
   EVR_ADMIT(false);
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
   EVR_ASSIGN_OR_FINISH(now, ParseNow(req->has_now(), req->now()));
+  EVR_ASSIGN_OR_FINISH(connectors, ParseConnectors(req->connectors()));
   if (static_cast<size_t>(req->queries_size()) > db_->options().max_batch) {
     reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                                  absl::StrCat(req->queries_size(), " queries in one call; at most ",
@@ -427,7 +439,7 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaits(grpc::CallbackServerContext
     const csdbpb::WaitQuery& q = req->queries(i);
     EVR_ASSIGN_OR_FINISH(station, ParseStationName(q.station()));
     EVR_ASSIGN_OR_FINISH(arrival, Prefixed(ParseTime(q.arrival_time(), "arrival_time"), "query", i));
-    queries.push_back({csdb::StationId(station), arrival});
+    queries.push_back({csdb::StationId(station), arrival, connectors});
   }
   std::vector<csdb::Estimate> estimates;
   if (absl::Status s = db_->EstimateWaits(scenario, queries, req->use_statistics(), now, &estimates); !s.ok()) {
@@ -446,6 +458,7 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaitProfiles(grpc::CallbackServer
   EVR_ADMIT(false);
   EVR_ASSIGN_OR_FINISH(scenario, ParseScenarioName(req->scenario()));
   EVR_ASSIGN_OR_FINISH(now_opt, ParseNow(req->has_now(), req->now()));
+  EVR_ASSIGN_OR_FINISH(connectors, ParseConnectors(req->connectors()));
   if (static_cast<size_t>(req->stations_size()) > db_->options().max_batch) {
     reactor->Finish(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                                  absl::StrCat(req->stations_size(), " stations in one call; at most ",
@@ -479,7 +492,8 @@ grpc::ServerUnaryReactor* CsdbService::EstimateWaitProfiles(grpc::CallbackServer
     until = now + static_cast<DurationMs>(std::round(h * 1000.0));
   }
   std::vector<csdb::WaitProfile> profiles;
-  if (absl::Status s = db_->EstimateWaitProfiles(scenario, stations, req->use_statistics(), now, until, &profiles);
+  if (absl::Status s =
+          db_->EstimateWaitProfiles(scenario, stations, req->use_statistics(), now, until, &profiles, connectors);
       !s.ok()) {
     reactor->Finish(ToGrpc(s));
     return reactor;

@@ -41,7 +41,14 @@ absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromDataSet(const std::st
     const LatLon p = FromFixed(view->station_coord[i]);
     s.lat = p.lat;
     s.lon = p.lon;
-    s.points.assign(view->station_points[i], csdb::ChargePoint{static_cast<double>(view->station_max_kw[i])});
+    // The data set's plug groups (one "any" group of all points at max kW without plug sections).
+    // csdb::Connectors has ConnectorMask's bits, so the mask passes as it is.
+    static_assert(sizeof(csdb::Connectors) == sizeof(ConnectorMask));
+    std::vector<csdb::PointGroup> groups;
+    for (const StationPlug& g : StationPlugs(*view, i)) {
+      groups.push_back({static_cast<csdb::Connectors>(g.connectors), static_cast<double>(g.kw), g.points});
+    }
+    s.points = csdb::PointsOfGroups(groups);
   }
   return out;
 }
@@ -63,7 +70,15 @@ absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromFile(const std::strin
     s.name = in.name;
     s.lat = in.position.lat;
     s.lon = in.position.lon;
-    s.points.assign(in.points, csdb::ChargePoint{in.max_kw});
+    std::vector<csdb::PointGroup> groups;
+    uint64_t grouped = 0;
+    for (const ChargePointInput& g : in.plugs) {
+      groups.push_back({static_cast<csdb::Connectors>(g.connectors), g.kw, g.count});
+      grouped += g.count;
+    }
+    // The importers make the groups sum to the points; a source that tells none has one "any" group.
+    if (grouped != in.points) groups = {{csdb::kAnyConnectors, in.max_kw, in.points}};
+    s.points = csdb::PointsOfGroups(groups);
     out.push_back(std::move(s));
   }
   if (out.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no stations passed the filter"));

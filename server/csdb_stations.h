@@ -11,7 +11,9 @@
 namespace evr::server {
 
 // The CSDB's station table from a prepared data set: station i of the data set (the router's
-// StationId i) is "stations/i". Each point gets the station's maximum power (all the data set keeps).
+// StationId i) is "stations/i". Its points are the data set's plug groups in order, each point with
+// its group's connectors and power; a data set without plug sections gives every point "any"
+// connector at the station's maximum power (the paper's model). The same from a file below.
 absl::StatusOr<std::vector<csdb::Station>> LoadStationsFromDataSet(const std::string& path);
 
 // From a station source as evr-prepare reads it (BNetzA register or our CSV), in file order,

@@ -1,12 +1,15 @@
 # The CSDB's tests (core, store, gRPC service, durability): a binary of their own, since they link
 # the CSDB core and, for the service tests, gRPC.
 set(EVR_CSDB_TEST_SOURCES)
-foreach(unit cli concurrency database durability grpc store timeline tls watch)
+foreach(unit cli concurrency database durability grpc plugs plugs_grpc store timeline tls watch)
   list(APPEND EVR_CSDB_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/csdb_${unit}_test.cc)
 endforeach()
 if(TARGET evr_csdb AND EVR_CSDB_TEST_SOURCES)
   add_executable(evr_csdb_tests ${EVR_CSDB_TEST_SOURCES})
   target_link_libraries(evr_csdb_tests PRIVATE evr_csdb evr_test_main Threads::Threads)
+  # csdb_plugs_test writes a store of the old schema itself.
+  find_package(SQLite3 REQUIRED)
+  target_link_libraries(evr_csdb_tests PRIVATE SQLite::SQLite3)
   if(TARGET evr_csdb_service)
     target_link_libraries(evr_csdb_tests PRIVATE evr_csdb_service)
     target_compile_definitions(evr_csdb_tests PRIVATE EVR_CSDB_SERVICE=1

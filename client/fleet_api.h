@@ -23,11 +23,24 @@ inline constexpr double kDayStart = 1'641'168'000.0;
 inline constexpr double kSecondsPerHour = 3600.0;
 inline constexpr double kSecondsPerDay = 86'400.0;
 
+// Connector types as a bitmask, with the bits of router/base/connectors.h and csdb.proto's
+// `connectors` (1 Type 2, 2 CCS, 4 CHAdeMO, 8 Tesla, ...); 0: any (the paper's model).
+using Connectors = uint8_t;
+
 struct StationSpec {
   uint32_t node = 0;
   uint32_t points = 1;
   double max_kw = 50;
+  // Each point's connectors, in the data set's group order (issue #18 "Plugs"); empty: every
+  // point takes every car.
+  std::vector<Connectors> point_connectors{};
 };
+
+// A car taking `car` can use a point with `point`: either is "any", or they share a type.
+inline bool ConnectorsFit(Connectors car, Connectors point) { return car == 0 || point == 0 || (car & point) != 0; }
+inline bool PointFits(const StationSpec& s, uint32_t point, Connectors car) {
+  return s.point_connectors.empty() || ConnectorsFit(car, s.point_connectors[point]);
+}
 
 struct DatasetSummary {
   std::string path;  // as the router sees it; may not be readable here
@@ -48,6 +61,7 @@ struct PlanQuery {
   double departure_time = 0;
   double battery_kwh = 30;
   double initial_soc = 1.0;
+  Connectors connectors = 0;  // the vehicle's; 0: any
   std::string strategy = "adaptive";
   bool use_csdb = false;  // false: zero waits (level 0)
   std::string scenario;
@@ -138,9 +152,9 @@ class CsdbApi {
   virtual ~CsdbApi() = default;
   // Creates the scenario, or resets it (forgetting statistics) when it exists.
   virtual absl::Status PrepareScenario(const std::string& scenario, double now) = 0;
-  // replace_trip: the stops are the trip's whole plan.
+  // replace_trip: the stops are the trip's whole plan; `connectors`: the vehicle's (0: any).
   virtual absl::Status Announce(const std::string& scenario, const std::string& vehicle, const std::string& trip,
-                                const std::vector<AnnouncedStop>& stops, double now) = 0;
+                                const std::vector<AnnouncedStop>& stops, Connectors connectors, double now) = 0;
   // Empty trip: every trip of the vehicle.
   virtual absl::Status Cancel(const std::string& scenario, const std::string& vehicle, const std::string& trip,
                               double now) = 0;

@@ -77,6 +77,10 @@ absl::StatusOr<TripPlan> GrpcRouter::Plan(const PlanQuery& q) {
   req.set_departure_time(q.departure_time);
   req.mutable_vehicle()->set_battery_kwh(q.battery_kwh);
   req.mutable_vehicle()->set_initial_soc(q.initial_soc);
+  // router.proto's Connector v is bit v - 1 of the mask.
+  for (int bit = 0; bit < 8; ++bit) {
+    if ((q.connectors >> bit) & 1) req.mutable_vehicle()->add_connectors(static_cast<routerpb::Connector>(bit + 1));
+  }
   req.set_strategy(ToStrategy(q.strategy));
   if (q.use_csdb) {
     routerpb::CsdbOptions* c = req.mutable_csdb();
@@ -159,6 +163,18 @@ absl::StatusOr<DatasetSummary> GrpcRouter::Info() {
     if (!id.ok()) return id.status();
     if (*id >= out.stations.size()) out.stations.resize(*id + 1);
     out.stations[*id] = {st.node(), st.charge_points(), st.max_power_kw()};
+    // The points by kind, when any kind is known (otherwise every point takes every car, as before).
+    std::vector<Connectors> points;
+    bool known = false;
+    for (const routerpb::ChargePointGroup& g : st.plugs()) {
+      Connectors mask = 0;
+      for (int c : g.connectors()) {
+        if (c >= 1 && c <= 8) mask = static_cast<Connectors>(mask | (1u << (c - 1)));
+      }
+      known = known || mask != 0;
+      points.insert(points.end(), g.points(), mask);
+    }
+    if (known && points.size() == st.charge_points()) out.stations[*id].point_connectors = std::move(points);
   }
   if (out.stations.size() != resp.stations()) {
     return absl::InternalError(
@@ -297,8 +313,9 @@ absl::Status GrpcCsdb::PrepareScenario(const std::string& scenario, double now) 
 }
 
 absl::Status GrpcCsdb::Announce(const std::string& scenario, const std::string& vehicle, const std::string& trip,
-                                const std::vector<AnnouncedStop>& stops, double now) {
+                                const std::vector<AnnouncedStop>& stops, Connectors connectors, double now) {
   csdbpb::AnnounceStopsRequest req;
+  req.set_connectors(connectors);
   req.set_scenario("scenarios/" + scenario);
   req.set_vehicle(vehicle);
   req.set_trip(trip);

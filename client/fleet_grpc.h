@@ -43,7 +43,7 @@ class GrpcCsdb final : public CsdbApi {
 
   absl::Status PrepareScenario(const std::string& scenario, double now) override;
   absl::Status Announce(const std::string& scenario, const std::string& vehicle, const std::string& trip,
-                        const std::vector<AnnouncedStop>& stops, double now) override;
+                        const std::vector<AnnouncedStop>& stops, Connectors connectors, double now) override;
   absl::Status Cancel(const std::string& scenario, const std::string& vehicle, const std::string& trip,
                       double now) override;
   absl::Status Report(const std::string& scenario, uint32_t station, const std::vector<PointStatus>& points,

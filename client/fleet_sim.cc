@@ -143,6 +143,7 @@ class Simulation {
     q.destination = v.trip.destination;
     q.departure_time = departure;
     q.battery_kwh = v.trip.battery_kwh;
+    q.connectors = v.trip.connectors;
     q.initial_soc = std::clamp(soc, 0.0, 1.0);
     q.strategy = options_.strategy;
     q.use_csdb = UsesCsdb(v);
@@ -264,7 +265,7 @@ void Simulation::Announce(Vehicle& v, const TripPlan& plan, double now) {
     stops.push_back({static_cast<uint32_t>(i), s.station, s.arrival_time, s.charge_s});
   }
   if (stops.empty()) return;
-  CountWrite(csdb_->Announce(options_.scenario, v.name, v.trip_name, stops, now), "announce");
+  CountWrite(csdb_->Announce(options_.scenario, v.name, v.trip_name, stops, v.trip.connectors, now), "announce");
   v.announced = true;
   if (v.trip.level >= 3 && !v.watch) {
     const uint32_t id = Id(v);
@@ -314,7 +315,9 @@ void Simulation::EnterStation(Vehicle& v, size_t stop, double time) {
   Station& st = stations_[s.station];
   const double target = std::min(s.soc_out, v.model->end_soc());
   const double seconds = v.model->SecondsToCharge(v.soc, target, st.spec.max_kw);
-  if (target <= v.soc + 1e-9 || !std::isfinite(seconds) || seconds <= 0 || st.spec.points == 0) {
+  bool fits = false;  // the car can use some point here (the planner stops only where it can)
+  for (uint32_t p = 0; p < st.spec.points && !fits; ++p) fits = PointFits(st.spec, p, v.trip.connectors);
+  if (target <= v.soc + 1e-9 || !std::isfinite(seconds) || seconds <= 0 || !fits) {
     StartLeg(v, stop + 1, time);  // nothing to charge here: drive on
     return;
   }
@@ -331,7 +334,7 @@ void Simulation::EnterStation(Vehicle& v, size_t stop, double time) {
     ++h.sessions;
   }
   for (uint32_t p = 0; p < st.spec.points; ++p) {
-    if (st.occupant[p] == kNoVehicle) {
+    if (st.occupant[p] == kNoVehicle && PointFits(st.spec, p, v.trip.connectors)) {
       StartCharging(st, p, v, time);
       ReportStation(s.station, time);
       return;
@@ -354,14 +357,20 @@ void Simulation::StartCharging(Station& st, uint32_t point, Vehicle& v, double t
 }
 
 // A simulated station reports its points to the CSDB as busy until its queue is served (FCFS to
-// the point free first): the CSDB then sees waiting cars too, not only the ones charging.
+// the fitting point free first): the CSDB then sees waiting cars too, not only the ones charging.
 void Simulation::ReportStation(uint32_t station, double time) {
   Station& st = stations_[station];
   std::vector<double> free_at(st.spec.points);
   for (uint32_t p = 0; p < st.spec.points; ++p) free_at[p] = st.occupant[p] == kNoVehicle ? time : st.busy_until[p];
   for (uint32_t id : st.queue) {
-    auto best = std::min_element(free_at.begin(), free_at.end());
-    *best += vehicles_[id].charge_s;
+    uint32_t best = st.spec.points;
+    for (uint32_t p = 0; p < st.spec.points; ++p) {
+      if (PointFits(st.spec, p, vehicles_[id].trip.connectors) &&
+          (best == st.spec.points || free_at[p] < free_at[best])) {
+        best = p;
+      }
+    }
+    if (best < st.spec.points) free_at[best] += vehicles_[id].charge_s;
   }
   std::vector<PointStatus> report(st.spec.points);
   for (uint32_t p = 0; p < st.spec.points; ++p) {
@@ -440,10 +449,13 @@ void Simulation::OnChargeDone(Vehicle& v, double t) {
   while (point < st.spec.points && st.occupant[point] != Id(v)) ++point;
   st.occupant[point] = kNoVehicle;
   st.busy_until[point] = 0;
-  if (!st.queue.empty()) {
-    Vehicle& next = vehicles_[st.queue.front()];
-    st.queue.pop_front();
-    StartCharging(st, point, next, t);
+  // FCFS among the queued cars that can use this point (the first in line, when every point fits).
+  for (auto next = st.queue.begin(); next != st.queue.end(); ++next) {
+    Vehicle& car = vehicles_[*next];
+    if (!PointFits(st.spec, point, car.trip.connectors)) continue;
+    st.queue.erase(next);
+    StartCharging(st, point, car, t);
+    break;
   }
   ReportStation(v.station, t);
   StartLeg(v, v.stop + 1, t);

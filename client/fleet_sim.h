@@ -21,7 +21,8 @@ struct TripSpec {
   uint32_t vehicle = 0;
   int level = 0;  // CSDB route update level 0..3
   double battery_kwh = 30;
-  uint32_t origin = 0;  // network nodes
+  Connectors connectors = 0;  // the vehicle's (issue #18 "Plugs"); 0 (default): every point fits
+  uint32_t origin = 0;        // network nodes
   uint32_t destination = 0;
   double distance_km = 0;  // fastest route's length, for the output only
   double departure_time = kDayStart;

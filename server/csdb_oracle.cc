@@ -55,6 +55,7 @@ bool CsdbOracle::Fetch(std::optional<double> latest_s) const {
   req.set_use_statistics(options_.use_statistics);
   if (options_.now) req.set_now(*options_.now);
   req.set_horizon(horizon);
+  req.set_connectors(options_.connectors);
   grpc::ClientContext ctx;
   ctx.set_deadline(options_.deadline);
   csdbpb::EstimateWaitProfilesResponse resp;
@@ -143,6 +144,7 @@ void CsdbOracle::Batched(std::span<const WaitQuery> queries, std::span<double> w
     req.set_scenario(options_.scenario);
     req.set_use_statistics(options_.use_statistics);
     if (options_.now) req.set_now(*options_.now);
+    req.set_connectors(options_.connectors);
     req.mutable_queries()->Reserve(static_cast<int>(end - begin));
     for (size_t i = begin; i < end; ++i) {
       csdbpb::WaitQuery* q = req.add_queries();

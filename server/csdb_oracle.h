@@ -50,6 +50,10 @@ class CsdbOracle final : public WaitingOracle {
     // windows save calls for long trips but make the CSDB generate (and keep) statistical stops
     // that far ahead at every station.
     double profile_window_s = 12 * 3600.0;
+    // The car's connectors (csdb.proto's bitmask, router ConnectorMask bits): the CSDB estimates
+    // each wait over the points that fit them. 0: any point (the paper's model). A CSDB that
+    // predates the field ignores it and answers for any point.
+    uint32_t connectors = 0;
   };
   CsdbOracle(evr::csdb::v1::Csdb::StubInterface* stub, Options options);
 

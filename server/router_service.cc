@@ -635,6 +635,7 @@ grpc::ServerUnaryReactor* RouterService::PlanChargingRoute(grpc::CallbackServerC
   if (absl::Status s = ChooseCsdb(req->csdb(), call->deadline(), &stub, &oracle_options, &fallback_now); !s.ok()) {
     return fail(s);
   }
+  oracle_options.connectors = plan_req->vehicle.connectors;  // waits over the points this car can use
   FillSnapped(*from, resp->mutable_origin());
   FillSnapped(*to, resp->mutable_destination());
   resp->set_strategy(StrategyName(plan_req->strategy));

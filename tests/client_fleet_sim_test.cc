@@ -106,9 +106,10 @@ class FakeCsdb : public CsdbApi {
  public:
   absl::Status PrepareScenario(const std::string&, double) override { return absl::OkStatus(); }
   absl::Status Announce(const std::string&, const std::string& vehicle, const std::string& trip,
-                        const std::vector<AnnouncedStop>& stops, double) override {
+                        const std::vector<AnnouncedStop>& stops, Connectors connectors, double) override {
     std::lock_guard<std::mutex> lock(mu_);
     trips_[vehicle] = {trip, stops};
+    announced_connectors[vehicle] = connectors;
     ++announces;
     for (const AnnouncedStop& s : stops) {
       for (auto& [watched, sink] : sinks_) {
@@ -163,6 +164,7 @@ class FakeCsdb : public CsdbApi {
   std::vector<ReportRow> reports;
   int announces = 0;
   uint64_t watches = 0;
+  std::map<std::string, Connectors> announced_connectors;
 
  private:
   int StopsAtLocked(uint32_t station) const {
@@ -229,6 +231,44 @@ TEST_CASE("fleet: FCFS with two points and three cars, charging times from the m
   CHECK(saw_queue);
   CHECK(csdb.announces == 0);                   // level 0 announces nothing
   CHECK(result->stations[0][9].sessions == 3);  // all arrived between 09:00 and 10:00
+}
+
+// Plugs (issue #18): a car queues only for the points it can use. Station 0 has two CCS points
+// and one CHAdeMO point; the second CHAdeMO car waits for the first although both CCS points are
+// free, and a CCS car arriving after them does not wait.
+TEST_CASE("fleet: cars queue only at the points they can use") {
+  constexpr Connectors kCcs = 2, kChademo = 4;
+  const std::vector<StationSpec> stations = {{100, 3, 50, {kCcs, kCcs, kChademo}}};
+  FakeRouter router([&](const PlanQuery& q) { return LinePlan(q, stations, {{0, 0.8}}); });
+  FakeCsdb csdb;
+  std::vector<TripSpec> trips = {Trip(0, 1, 30, 0, 200, kT0), Trip(1, 1, 30, 0, 200, kT0 + 10),
+                                 Trip(2, 1, 30, 0, 200, kT0 + 20), Trip(3, 1, 30, 0, 200, kT0 + 30)};
+  trips[0].connectors = kChademo;
+  trips[1].connectors = kChademo;
+  trips[2].connectors = kCcs;
+  trips[3].connectors = 0;  // takes every point: a CCS one is free
+  SimOptions options;
+  options.concurrency = 4;
+  absl::StatusOr<SimResult> result = RunFleet(trips, stations, &router, &csdb, options);
+  REQUIRE(result.ok());
+  const double charge = ChargeSeconds(30, 1.0 - 100 * kKwhPerKm / 30, 0.8, 50);
+  const auto& v = result->vehicles;
+  for (const VehicleResult& r : v) RequireTimesAddUp(r);
+  CHECK(v[0].waiting_s == 0);
+  CHECK(v[1].waiting_s == Approx(charge - 10));  // behind the first CHAdeMO car
+  CHECK(v[2].waiting_s == 0);
+  CHECK(v[3].waiting_s == 0);
+  // The station reported the CHAdeMO point busy until the queue behind it is served.
+  bool saw_queue = false;
+  for (const auto& row : csdb.reports) {
+    if (row.points[2].charging && row.points[2].expected_end == Approx(kT0 + 3600 + 2 * charge)) saw_queue = true;
+  }
+  CHECK(saw_queue);
+  // The router is asked for, and the CSDB told of, each car's connectors.
+  for (const PlanQuery& q : router.Queries()) CHECK(q.connectors == trips[q.vehicle].connectors);
+  CHECK(csdb.announced_connectors.at("v0") == kChademo);
+  CHECK(csdb.announced_connectors.at("v2") == kCcs);
+  CHECK(csdb.announced_connectors.at("v3") == 0);
 }
 
 TEST_CASE("fleet: a day with no vehicles and with one") {

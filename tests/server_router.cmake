@@ -19,6 +19,8 @@ if(TARGET evr_router_service AND TARGET evr_csdb_service)
   evr_server_router_test(evr_server_router_depart_tests server_router_depart_test.cc "router server departure"
                          evr_csdb_service)
   evr_server_router_test(evr_server_router_plugs_tests server_router_plugs_test.cc "router server plugs")
+  evr_server_router_test(evr_server_router_plugs_waits_tests server_router_plugs_waits_test.cc
+                         "router server plugs waits" evr_csdb_service)
   evr_server_router_test(evr_server_router_range_tests server_router_range_test.cc "router server range")
   if(TARGET evr-query)
     add_test(NAME router_cli COMMAND ${CMAKE_CURRENT_LIST_DIR}/router_cli_test.sh $<TARGET_FILE:router-server>

@@ -36,12 +36,15 @@ constexpr char kUsage[] = R"(usage:
             [--statistics FILE] [--seed S] [--dataset FILE] [--scenario NAME] [--concurrency N]
             [--distance-km KM] [--battery-min KWH] [--battery-max KWH] [--watch-threshold-s S]
             [--window-s S] [--token-file FILE] [--no-progress] [--log-level debug|info|warn|error]
-            [--trip-ends uniform|population --places FILE.csv]
+            [--trip-ends uniform|population --places FILE.csv] [--connector-mix TYPE[+TYPE]:SHARE,...]
 
 --penetration: share of vehicles using the CSDB, 0..1 or 0..100 (percent; "50%" works too).
 --strategy: adaptive (default), min-charge, charge-80, full-charge, fastest, economic.
 --statistics FILE: a statistics.csv of an earlier run, loaded into the scenario; levels 1-3 then
   plan with statistics.
+--connector-mix: the connectors vehicles take, by share, e.g. "ccs+type2:0.8,chademo+type2:0.1"
+  (the rest take every point); a car charges and queues only at points that fit it, and the
+  router and the CSDB are told its connectors. Default: every vehicle takes every point.
 --dataset FILE: the prepared data set to draw trips from (default: the router's own, if readable).
 Defaults: 5000 vehicles, penetration 0, seed 1, scenario fleet-<seed>, concurrency 16, 500 km.
 Writes DIR/vehicles.csv, stations_hourly.csv, statistics.csv, rpc_latency.csv, summary.json and
@@ -62,6 +65,7 @@ struct Args {
   int concurrency = 16;
   double distance_km = 500, battery_min = 20, battery_max = 40, watch_threshold_s = 300, window_s = 60;
   bool progress = true;
+  std::vector<std::pair<Connectors, double>> connector_mix;
 };
 
 // A finite number in [lo, hi] for `store`; the old parser's messages.
@@ -138,6 +142,13 @@ void AddFlags(Flags& flags, Args& a) {
   flags.Value("--watch-threshold-s", "S", "default 300", Within(0, 1e6, [&a](double x) { a.watch_threshold_s = x; }));
   flags.Value("--window-s", "S", "default 60", Within(1, 3600, [&a](double x) { a.window_s = x; }));
   flags.Switch("--no-progress", &a.progress, false, "no progress bar");
+  flags.Value("--connector-mix", "TYPE[+TYPE]:SHARE,...", "connectors vehicles take, by share (default: any)",
+              [&a](const std::string& v) {
+                absl::StatusOr<std::vector<std::pair<Connectors, double>>> mix = ParseConnectorMix(v);
+                if (!mix.ok()) return mix.status();
+                a.connector_mix = *std::move(mix);
+                return absl::OkStatus();
+              });
 }
 
 // What single flags cannot tell.
@@ -202,6 +213,7 @@ int Run(const Args& args) {
   draw.battery_min_kwh = args.battery_min;
   draw.battery_max_kwh = args.battery_max;
   draw.seed = args.seed;
+  draw.connector_mix = args.connector_mix;
   DatasetDistances* dist = distances->get();
   WeightedNodes towns;
   if (args.trip_ends == "population") {

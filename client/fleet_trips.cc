@@ -10,6 +10,8 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "router/base/connectors.h"
 #include "router/base/csv.h"
 #include "router/search/contraction_hierarchy.h"
 #include "router/search/routing_data.h"
@@ -25,7 +27,7 @@ bool ParseDouble(std::string_view s, double* out) {
 }
 
 // Purposes of the per-vehicle random streams.
-constexpr uint64_t kStreamTrip = 1, kStreamLevels = 2, kStreamDiameter = 3;
+constexpr uint64_t kStreamTrip = 1, kStreamLevels = 2, kStreamDiameter = 3, kStreamConnectors = 4;
 }  // namespace
 
 uint64_t Mix(uint64_t a, uint64_t b) {
@@ -131,6 +133,17 @@ absl::StatusOr<DrawnTrips> DrawTrips(std::span<const uint32_t> nodes, const Rout
     t.battery_kwh = options.battery_min_kwh + (options.battery_max_kwh - options.battery_min_kwh) * rng.Uniform();
     const double u_hour = rng.Uniform();
     t.departure_time = kDayStart + DepartureSecondOfDay(u_hour, rng.Uniform());
+    if (!options.connector_mix.empty()) {
+      // A stream of its own, so that the trips are those of a run without a mix.
+      double u = Rng(Mix(Mix(options.seed, kStreamConnectors), v)).Uniform();
+      for (const auto& [connectors, share] : options.connector_mix) {
+        if (u < share) {
+          t.connectors = connectors;
+          break;
+        }
+        u -= share;
+      }
+    }
     bool found = false;
     for (uint32_t o = 0; o < options.origins_per_vehicle && !found; ++o) {
       t.origin = pick(rng);
@@ -263,6 +276,29 @@ std::vector<StationSpec> DatasetDistances::Stations() const {
   for (uint32_t s = 0; s < net.station_count(); ++s) {
     out[s] = {net.station_node[s], net.station_points[s], static_cast<double>(net.station_max_kw[s])};
   }
+  return out;
+}
+
+absl::StatusOr<std::vector<std::pair<Connectors, double>>> ParseConnectorMix(const std::string& text) {
+  std::vector<std::pair<Connectors, double>> out;
+  double total = 0;
+  for (absl::string_view part : absl::StrSplit(text, ',', absl::SkipWhitespace())) {
+    const std::vector<absl::string_view> kv = absl::StrSplit(part, ':');
+    double share = 0;
+    if (kv.size() != 2 || !absl::SimpleAtod(kv[1], &share) || !(share > 0 && share <= 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("connector mix: '", part, "' is not TYPE[+TYPE...]:SHARE with a share in (0, 1]"));
+    }
+    Connectors mask = 0;
+    for (absl::string_view name : absl::StrSplit(kv[0], '+')) {
+      const std::optional<Connector> c = ParseConnectorName(std::string_view(name.data(), name.size()));
+      if (!c) return absl::InvalidArgumentError(absl::StrCat("connector mix: unknown connector '", name, "'"));
+      mask = static_cast<Connectors>(mask | *c);
+    }
+    total += share;
+    out.emplace_back(mask, share);
+  }
+  if (total > 1 + 1e-9) return absl::InvalidArgumentError(absl::StrCat("connector mix: shares sum to ", total, " > 1"));
   return out;
 }
 

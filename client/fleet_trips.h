@@ -10,6 +10,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -28,7 +29,15 @@ struct TripDrawOptions {
   uint64_t seed = 1;
   uint32_t origins_per_vehicle = 50;       // origins tried before giving up
   uint32_t destinations_per_origin = 200;  // destinations tried per origin
+  // Connectors by share (issue #18 "Plugs"): each vehicle takes mix[i].first with probability
+  // mix[i].second, the rest every point. Shares in (0, 1], summing to at most 1. Empty (default):
+  // every vehicle takes every point, and nothing else is drawn differently.
+  std::vector<std::pair<Connectors, double>> connector_mix;
 };
+
+// "ccs+type2:0.6,chademo:0.1" (connector names as router/base/connectors.h reads them, '+' joining
+// the types one car takes) into TripDrawOptions::connector_mix; INVALID_ARGUMENT naming the part.
+absl::StatusOr<std::vector<std::pair<Connectors, double>>> ParseConnectorMix(const std::string& text);
 
 struct DrawnTrips {
   std::vector<TripSpec> trips;

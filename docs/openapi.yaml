@@ -73,6 +73,17 @@ components:
             min_charger_arrival_soc: {type: number, description: 'least SOC at each charging stop, [0, 1]; default 0'}
             aux_power_kw: {type: number, description: 'auxiliary power (kW, [0, 100]), adds aux_power_kw x driving time; default 0'}
             consumption_factor: {type: number, description: 'factor on B(v) energy, (0, 10]; default 1'}
+            connectors:
+              type: array
+              description: >-
+                the connectors the car takes (the planner stops only where a point fits, and asks
+                the CSDB for waits over those points); empty (default): every point
+              items:
+                type: string
+                enum: [CONNECTOR_TYPE2, CONNECTOR_CCS, CONNECTOR_CHADEMO, CONNECTOR_TESLA, CONNECTOR_SCHUKO,
+                       CONNECTOR_TYPE1, CONNECTOR_CEE, CONNECTOR_OTHER]
+            max_ac_kw: {type: number, description: 'AC charging cap in kW; default none (a preset may set it)'}
+            max_dc_kw: {type: number, description: 'DC charging cap in kW; default none (a preset may set it)'}
         strategy:
           type: string
           enum: [STRATEGY_UNSPECIFIED, STRATEGY_ADAPTIVE, STRATEGY_MIN_CHARGE, STRATEGY_CHARGE_80,
@@ -268,6 +279,11 @@ paths:
     post:
       x-evr-server: csdb
       summary: Csdb.EstimateWaits
+      description: >-
+        `connectors` (uint32, default 0 = any point, the paper's model) is the asking car's connector
+        bitmask: 1 Type 2, 2 CCS, 4 CHAdeMO, 8 Tesla, 16 Schuko, 32 Type 1, 64 CEE, 128 other (bit v - 1
+        of router.proto's Connector v). Each wait is then FCFS among the points that fit it; bits
+        above 128 are INVALID_ARGUMENT.
       requestBody: {$ref: '#/components/requestBodies/Message'}
       responses:
         '200': {$ref: '#/components/responses/Ok'}
@@ -276,6 +292,11 @@ paths:
     post:
       x-evr-server: csdb
       summary: Csdb.EstimateWaitProfiles
+      description: >-
+        `connectors` (uint32, default 0 = any point, the paper's model) is the asking car's connector
+        bitmask: 1 Type 2, 2 CCS, 4 CHAdeMO, 8 Tesla, 16 Schuko, 32 Type 1, 64 CEE, 128 other (bit v - 1
+        of router.proto's Connector v). Each profile is then FCFS among the points that fit it; bits
+        above 128 are INVALID_ARGUMENT.
       requestBody: {$ref: '#/components/requestBodies/Message'}
       responses:
         '200': {$ref: '#/components/responses/Ok'}
@@ -297,7 +318,8 @@ paths:
       description: >-
         evr.csdb.v1.Station. `forecast` holds the EstimateWaits answer for arrivals at now, now + 1 h,
         ..., now + forecast_hours h (`arrival_time`, `estimate` {wait, charge_start_time,
-        in_service}), computed by the same service code as POST /v1/waits.
+        in_service}), computed by the same service code as POST /v1/waits. Each of
+        `charge_points` has `connectors`, its bitmask as in POST /v1/waits (0: not known).
       parameters:
         - {name: id, in: path, required: true, schema: {type: integer}, example: 0}
         - {$ref: '#/components/parameters/Scenario'}
@@ -361,6 +383,10 @@ paths:
     post:
       x-evr-server: csdb
       summary: Csdb.AnnounceStops (write)
+      description: >-
+        `connectors` (uint32, default 0 = any point) is the announcing car's connector bitmask, as in
+        POST /v1/waits: each stop takes the soonest free point that fits it (FCFS in arrival order);
+        a stop at a station without a fitting point occupies none.
       security: [{bearer: []}]
       requestBody: {$ref: '#/components/requestBodies/Message'}
       responses:

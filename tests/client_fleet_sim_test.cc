@@ -526,6 +526,41 @@ TEST_CASE("fleet: trips follow the drawing rules") {
   CHECK(DepartureSecondOfDay(0.9999999, 0.5) == Approx(23.5 * 3600));
 }
 
+TEST_CASE("fleet: a connector mix draws the same trips, each car its connectors by share") {
+  std::vector<uint32_t> nodes;
+  for (uint32_t n = 0; n < 2000; ++n) nodes.push_back(n);
+  auto km = [](uint32_t a, uint32_t b) { return std::abs(static_cast<double>(a) - static_cast<double>(b)); };
+  TripDrawOptions o;
+  o.vehicles = 2000;
+  o.penetration = 0.5;
+  absl::StatusOr<DrawnTrips> plain = DrawTrips(nodes, km, o);
+  absl::StatusOr<std::vector<std::pair<Connectors, double>>> mix = ParseConnectorMix("ccs+type2:0.7,chademo:0.2");
+  REQUIRE(mix.ok());
+  REQUIRE(mix->size() == 2);
+  CHECK((*mix)[0].first == 3);  // Type 2 | CCS
+  CHECK((*mix)[1].first == 4);
+  o.connector_mix = *mix;
+  absl::StatusOr<DrawnTrips> mixed = DrawTrips(nodes, km, o);
+  REQUIRE(plain.ok());
+  REQUIRE(mixed.ok());
+  std::map<int, int> count;
+  for (size_t i = 0; i < plain->trips.size(); ++i) {
+    const TripSpec &a = plain->trips[i], &b = mixed->trips[i];
+    CHECK(a.connectors == 0);
+    CHECK(std::tie(a.origin, a.destination, a.level, a.battery_kwh, a.departure_time) ==
+          std::tie(b.origin, b.destination, b.level, b.battery_kwh, b.departure_time));
+    ++count[b.connectors];
+  }
+  // 1400, 400 and 200 expected.
+  CHECK(std::abs(count[3] - 1400) < 100);
+  CHECK(std::abs(count[4] - 400) < 80);
+  CHECK(std::abs(count[0] - 200) < 60);
+  for (const char* bad : {"ccs", "ccs:0", "ccs:1.5", "warp:0.5", "ccs:0.6,chademo:0.6", "ccs:x"}) {
+    INFO(bad);
+    CHECK(ParseConnectorMix(bad).status().code() == absl::StatusCode::kInvalidArgument);
+  }
+}
+
 TEST_CASE("fleet: population-weighted trip ends are drawn in proportion to the weights") {
   std::vector<uint32_t> nodes;
   std::vector<double> weights;

@@ -12,6 +12,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "csdb/database.h"
+#include "csdb/plugs.h"
 #include "csdb/sqlite_store.h"
 #include "proto/csdb.grpc.pb.h"
 #include "router/tools/flags.h"
@@ -90,6 +91,62 @@ void InProcess(uint32_t stations, int stops, double seconds, const std::string& 
   Figure("stations", stations, "");
   Figure("queries that wait (with statistics)",
          100.0 * static_cast<double>(wait_nonzero) / static_cast<double>(out.size()), "%");
+}
+
+// Plugs (issue #18): stations of CCS points and one CHAdeMO point, a fifth of the stops announced
+// by CHAdeMO cars; estimate rates for a car taking every point (the Timeline where no CHAdeMO
+// stop restricts a station, the per-point simulation elsewhere), a CHAdeMO car and a CCS car.
+void InProcessPlugs(uint32_t stations, int stops, double seconds) {
+  constexpr csdb::Connectors kCcs = 2, kChademo = 4;
+  std::vector<csdb::Station> table(stations);
+  std::mt19937 rng(1);
+  for (auto& s : table)
+    s.points = csdb::PointsOfGroups({{kCcs, 150, 1 + static_cast<uint32_t>(rng() % 5)}, {kChademo, 50, 1}});
+  csdb::Database db(std::move(table), nullptr);
+  (void)db.Restore();
+  std::mt19937_64 r(2);
+  for (int i = 0; i < stops; ++i) {
+    const std::vector<csdb::StopSpec> spec = {{0, csdb::StationId(static_cast<uint32_t>(r() % stations)),
+                                               kNowMs + static_cast<TimeMs>(r() % (12 * 3'600'000)) + 1,
+                                               static_cast<TimeMs>(15 + r() % 45) * kMsPerMinute,
+                                               i % 5 == 0 ? kChademo : csdb::kAnyConnectors}};
+    csdb::AnnounceResult result;
+    (void)db.AnnounceStops(csdb::kDefaultScenario, "v" + std::to_string(i), "t", spec, false, kNowMs, &result);
+  }
+  for (const auto& [car, name] :
+       {std::pair<csdb::Connectors, const char*>{csdb::kAnyConnectors, "any"}, {kChademo, "CHAdeMO"}, {kCcs, "CCS"}}) {
+    std::vector<csdb::EstimateQuery> queries = RandomQueries(stations, 1000, 3);
+    for (auto& q : queries) q.connectors = car;
+    std::vector<csdb::Estimate> out;
+    Stopwatch watch;
+    size_t done = 0;
+    while (watch.Seconds() < seconds) {
+      for (int i = 0; i < 10; ++i) (void)db.EstimateWaits(csdb::kDefaultScenario, queries, false, kNowMs, &out);
+      done += 10 * queries.size();
+    }
+    Figure(std::string("estimates per second per core (plugs, a car taking ") + name + ")",
+           static_cast<double>(done) / watch.Seconds(), "1/s");
+  }
+  // What the router asks per plan: every station's profile for 12 h, with 20 % statistics.
+  std::string csv(csdb::kStatisticsCsvHeader);
+  for (uint32_t st = 0; st < stations; ++st) {
+    for (int h = 0; h < 24; ++h) csv += std::to_string(st) + ",*," + std::to_string(h) + ",0.2\n";
+  }
+  size_t rows = 0;
+  (void)db.ImportStatistics(csdb::kDefaultScenario, csv, kNowMs, &rows);
+  for (const auto& [car, name] :
+       {std::pair<csdb::Connectors, const char*>{csdb::kAnyConnectors, "any"}, {kChademo, "CHAdeMO"}}) {
+    std::vector<csdb::WaitProfile> profiles;
+    (void)db.EstimateWaitProfiles(csdb::kDefaultScenario, {}, true, kNowMs, kNowMs + 12 * 3'600'000, &profiles, car);
+    Stopwatch watch;
+    int calls = 0;
+    while (watch.Seconds() < seconds) {
+      (void)db.EstimateWaitProfiles(csdb::kDefaultScenario, {}, true, kNowMs, kNowMs + 12 * 3'600'000, &profiles, car);
+      ++calls;
+    }
+    Figure(std::string("ms per all-station 12 h profile call with statistics (plugs, a car taking ") + name + ")",
+           1000.0 * watch.Seconds() / calls, "ms");
+  }
 }
 
 // A closed loop of `in_flight` callback calls for `seconds`; returns calls/s and fills latencies (ms).
@@ -279,6 +336,7 @@ int BenchCsdb(const std::vector<std::string>& args) {
   Figure("cores", std::thread::hardware_concurrency(), "");
   InProcess(stations, stops, seconds);
   InProcess(1, stops, seconds, " (all stops at one station)");
+  InProcessPlugs(stations, stops, seconds);
   DurableInProcess(store, 16, seconds);
   Grpc(stations, stops, seconds, "");
   Grpc(stations, stops, seconds, store);

@@ -208,6 +208,29 @@ TEST_CASE("Plugs: a restart keeps the announced stops' connectors, also in a sto
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("Plugs: a watcher hears the wait its own car sees", "[plugs][watch]") {
+  Database db({StationOf({{kCcs, 150, 1}, {kChademo, 50, 1}})}, nullptr, FixedClock());
+  REQUIRE(db.Restore().ok());
+  AnnounceResult result;
+  const StopSpec mine{0, StationId(0), kT0 + Min(20), Min(30), kChademo};
+  REQUIRE(db.AnnounceStops(kDefaultScenario, "leaf", "t", {&mine, 1}, false, kT0, &result).ok());
+  std::vector<WaitChange> heard;
+  auto watch = db.Watch(kDefaultScenario, "leaf", 0, false, kT0, [&](const WaitChange& c) { heard.push_back(c); });
+  REQUIRE(watch.ok());
+  REQUIRE(heard.size() == 1);  // the first report: no wait
+  CHECK(heard[0].estimate.wait == 0);
+  // A CCS car before it takes the CCS point: the Leaf's CHAdeMO point is still free.
+  const StopSpec ccs{0, StationId(0), kT0 + Min(10), Min(60), kCcs};
+  REQUIRE(db.AnnounceStops(kDefaultScenario, "ccs", "t", {&ccs, 1}, false, kT0, &result).ok());
+  CHECK(heard.size() == 1);
+  // A CHAdeMO car before it: the Leaf now waits for it (until 10 + 30 min).
+  const StopSpec other{0, StationId(0), kT0 + Min(15), Min(25), kChademo};
+  REQUIRE(db.AnnounceStops(kDefaultScenario, "other", "t", {&other, 1}, false, kT0, &result).ok());
+  REQUIRE(heard.size() == 2);
+  CHECK(heard[1].estimate.wait == Min(20));
+  db.Unwatch(*watch);
+}
+
 // The paper's model is the special case where every car takes every point: with "any" masks a
 // station with groups answers bit for bit what one without groups answers, with statistics too.
 TEST_CASE("Plugs: empty masks give exactly the unfiltered estimates", "[plugs]") {

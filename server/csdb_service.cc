@@ -362,6 +362,7 @@ grpc::ServerUnaryReactor* CsdbService::ListVehicleStops(grpc::CallbackServerCont
     v->mutable_stop()->set_station(StationName(spec.station));
     v->mutable_stop()->set_arrival_time(csdb::ToSeconds(spec.arrival));
     v->mutable_stop()->set_charging_duration(csdb::ToSeconds(spec.duration));
+    v->set_connectors(spec.connectors);
   }
   reactor->Finish(grpc::Status::OK);
   return reactor;

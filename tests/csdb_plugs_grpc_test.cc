@@ -69,6 +69,14 @@ struct Fixture {
 TEST_CASE("gRPC plugs: EstimateWaits with a connector mask", "[grpc][plugs]") {
   Fixture f;
   REQUIRE(f.Announce("leaf", kChademo, kNow + 60, 1800).ok());
+  {
+    csdbpb::ListVehicleStopsRequest req;
+    req.set_vehicle("leaf");
+    csdbpb::ListVehicleStopsResponse stops;
+    REQUIRE(f.stub->ListVehicleStops(Fixture::Ctx().get(), req, &stops).ok());
+    REQUIRE(stops.stops_size() == 1);
+    CHECK(stops.stops(0).connectors() == kChademo);
+  }
   csdbpb::EstimateWaitsResponse resp;
   REQUIRE(f.Waits(kChademo, kNow + 300, &resp).ok());
   CHECK(resp.estimates(0).wait() == Approx(1560));  // the CHAdeMO point is the Leaf's until now + 31 min

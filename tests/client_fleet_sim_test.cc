@@ -106,9 +106,10 @@ class FakeCsdb : public CsdbApi {
  public:
   absl::Status PrepareScenario(const std::string&, double) override { return absl::OkStatus(); }
   absl::Status Announce(const std::string&, const std::string& vehicle, const std::string& trip,
-                        const std::vector<AnnouncedStop>& stops, double) override {
+                        const std::vector<AnnouncedStop>& stops, Connectors connectors, double) override {
     std::lock_guard<std::mutex> lock(mu_);
     trips_[vehicle] = {trip, stops};
+    announced_connectors[vehicle] = connectors;
     ++announces;
     for (const AnnouncedStop& s : stops) {
       for (auto& [watched, sink] : sinks_) {
@@ -163,6 +164,7 @@ class FakeCsdb : public CsdbApi {
   std::vector<ReportRow> reports;
   int announces = 0;
   uint64_t watches = 0;
+  std::map<std::string, Connectors> announced_connectors;
 
  private:
   int StopsAtLocked(uint32_t station) const {
@@ -229,6 +231,44 @@ TEST_CASE("fleet: FCFS with two points and three cars, charging times from the m
   CHECK(saw_queue);
   CHECK(csdb.announces == 0);                   // level 0 announces nothing
   CHECK(result->stations[0][9].sessions == 3);  // all arrived between 09:00 and 10:00
+}
+
+// Plugs (issue #18): a car queues only for the points it can use. Station 0 has two CCS points
+// and one CHAdeMO point; the second CHAdeMO car waits for the first although both CCS points are
+// free, and a CCS car arriving after them does not wait.
+TEST_CASE("fleet: cars queue only at the points they can use") {
+  constexpr Connectors kCcs = 2, kChademo = 4;
+  const std::vector<StationSpec> stations = {{100, 3, 50, {kCcs, kCcs, kChademo}}};
+  FakeRouter router([&](const PlanQuery& q) { return LinePlan(q, stations, {{0, 0.8}}); });
+  FakeCsdb csdb;
+  std::vector<TripSpec> trips = {Trip(0, 1, 30, 0, 200, kT0), Trip(1, 1, 30, 0, 200, kT0 + 10),
+                                 Trip(2, 1, 30, 0, 200, kT0 + 20), Trip(3, 1, 30, 0, 200, kT0 + 30)};
+  trips[0].connectors = kChademo;
+  trips[1].connectors = kChademo;
+  trips[2].connectors = kCcs;
+  trips[3].connectors = 0;  // takes every point: a CCS one is free
+  SimOptions options;
+  options.concurrency = 4;
+  absl::StatusOr<SimResult> result = RunFleet(trips, stations, &router, &csdb, options);
+  REQUIRE(result.ok());
+  const double charge = ChargeSeconds(30, 1.0 - 100 * kKwhPerKm / 30, 0.8, 50);
+  const auto& v = result->vehicles;
+  for (const VehicleResult& r : v) RequireTimesAddUp(r);
+  CHECK(v[0].waiting_s == 0);
+  CHECK(v[1].waiting_s == Approx(charge - 10));  // behind the first CHAdeMO car
+  CHECK(v[2].waiting_s == 0);
+  CHECK(v[3].waiting_s == 0);
+  // The station reported the CHAdeMO point busy until the queue behind it is served.
+  bool saw_queue = false;
+  for (const auto& row : csdb.reports) {
+    if (row.points[2].charging && row.points[2].expected_end == Approx(kT0 + 3600 + 2 * charge)) saw_queue = true;
+  }
+  CHECK(saw_queue);
+  // The router is asked for, and the CSDB told of, each car's connectors.
+  for (const PlanQuery& q : router.Queries()) CHECK(q.connectors == trips[q.vehicle].connectors);
+  CHECK(csdb.announced_connectors.at("v0") == kChademo);
+  CHECK(csdb.announced_connectors.at("v2") == kCcs);
+  CHECK(csdb.announced_connectors.at("v3") == 0);
 }
 
 TEST_CASE("fleet: a day with no vehicles and with one") {
@@ -484,6 +524,41 @@ TEST_CASE("fleet: trips follow the drawing rules") {
   CHECK(s->diameter_km > 250);
   CHECK(DepartureSecondOfDay(0, 0) == 0);
   CHECK(DepartureSecondOfDay(0.9999999, 0.5) == Approx(23.5 * 3600));
+}
+
+TEST_CASE("fleet: a connector mix draws the same trips, each car its connectors by share") {
+  std::vector<uint32_t> nodes;
+  for (uint32_t n = 0; n < 2000; ++n) nodes.push_back(n);
+  auto km = [](uint32_t a, uint32_t b) { return std::abs(static_cast<double>(a) - static_cast<double>(b)); };
+  TripDrawOptions o;
+  o.vehicles = 2000;
+  o.penetration = 0.5;
+  absl::StatusOr<DrawnTrips> plain = DrawTrips(nodes, km, o);
+  absl::StatusOr<std::vector<std::pair<Connectors, double>>> mix = ParseConnectorMix("ccs+type2:0.7,chademo:0.2");
+  REQUIRE(mix.ok());
+  REQUIRE(mix->size() == 2);
+  CHECK((*mix)[0].first == 3);  // Type 2 | CCS
+  CHECK((*mix)[1].first == 4);
+  o.connector_mix = *mix;
+  absl::StatusOr<DrawnTrips> mixed = DrawTrips(nodes, km, o);
+  REQUIRE(plain.ok());
+  REQUIRE(mixed.ok());
+  std::map<int, int> count;
+  for (size_t i = 0; i < plain->trips.size(); ++i) {
+    const TripSpec &a = plain->trips[i], &b = mixed->trips[i];
+    CHECK(a.connectors == 0);
+    CHECK(std::tie(a.origin, a.destination, a.level, a.battery_kwh, a.departure_time) ==
+          std::tie(b.origin, b.destination, b.level, b.battery_kwh, b.departure_time));
+    ++count[b.connectors];
+  }
+  // 1400, 400 and 200 expected.
+  CHECK(std::abs(count[3] - 1400) < 100);
+  CHECK(std::abs(count[4] - 400) < 80);
+  CHECK(std::abs(count[0] - 200) < 60);
+  for (const char* bad : {"ccs", "ccs:0", "ccs:1.5", "warp:0.5", "ccs:0.6,chademo:0.6", "ccs:x"}) {
+    INFO(bad);
+    CHECK(ParseConnectorMix(bad).status().code() == absl::StatusCode::kInvalidArgument);
+  }
 }
 
 TEST_CASE("fleet: population-weighted trip ends are drawn in proportion to the weights") {

@@ -380,29 +380,52 @@ Planner::PlanSearch::Expansion Planner::PlanSearch::ExpansionOf(uint32_t u) cons
 }
 
 // The edge e.u -> w's routes for Collect at w's label: its Pareto set, cut at the longest drive
-// that could still matter (TimeCapMs). When the oracle answers locally, each route the search
-// finds tells the label it would give w (LabelOf), and the cut falls to the best of them: a
-// slower route's label is at least its drive time, so it cannot beat that one (nor tie it, as it
-// would come after it). Not with consumption extras (their energies are set after the search,
-// which may drop the route that set the cut) nor the economic strategy (it keeps the last route).
+// that could still matter (TimeCapMs), less what every route adds beyond its drive (LeastExtraS).
+// When the oracle answers locally, each route the search finds tells the label it would give w
+// (LabelOf), and the cut falls to the best of them: a slower route's label is at least its drive
+// time plus that least extra, so it cannot beat that one (nor tie it, as it would come after
+// it). Not with consumption extras (their energies are set after the search, which may drop the
+// route that set the cut) nor the economic strategy (it keeps the last route of the set).
 std::vector<ParetoRoute> Planner::PlanSearch::ExactRoutes(const Expansion& e, uint32_t w) {
   const double limit = labels_[w].g;
-  if (extras_ || request_.strategy == Strategy::kEconomic || !oracle_.AnswersLocally()) {
+  if (extras_ || request_.strategy == Strategy::kEconomic || !planner_.cut_leg_searches_) {
     return EdgeRoutes(e.u, w, e.budget, false, TimeCapMs(e, w, limit));
   }
-  const uint64_t first_cap = TimeCapMs(e, w, limit);
+  const double extra_s = LeastExtraS(e, w);
+  const uint64_t first_cap = TimeCapMs(e, w, limit, extra_s);
+  if (!oracle_.AnswersLocally()) return EdgeRoutes(e.u, w, e.budget, false, first_cap);
   double best = limit;
   bool cut = false;
   const TimeCapUpdate tighten = [&](const Cost& c) {
     // Collect keeps the fastest strategy's first route only.
     best = request_.strategy == Strategy::kFastest ? -kInf : std::min(best, LabelOf(e, w, c));
-    const uint64_t cap = request_.strategy == Strategy::kFastest ? c.time_ms : TimeCapMs(e, w, best);
+    const uint64_t cap = request_.strategy == Strategy::kFastest ? c.time_ms : TimeCapMs(e, w, best, extra_s);
     cut = cut || cap < first_cap;
     return cap;
   };
   std::vector<ParetoRoute> routes = EdgeRoutes(e.u, w, e.budget, false, first_cap, tighten);
   if (cut) ++stats_.cut_evaluations;
   return routes;
+}
+
+// A lower bound on what every route of the edge e.u -> w adds to w's label beyond its drive time
+// (the charge at e.u and the placeholder at w; the wait counted 0): both taken at the edge's
+// least energy (the energy CH's distance, a bound for every level), where both are least. That
+// holds where both grow with a route's energy: out of the origin (no charge there, and the SOC at
+// w falls with the energy) and into the destination (no placeholder, and the charge grows with
+// the need). Elsewhere 0: a strategy may raise a station's charge for a thirstier route, which
+// lowers the placeholder at the next.
+double Planner::PlanSearch::LeastExtraS(const Expansion& e, uint32_t w) {
+  if (e.at_station && w != destination()) return 0;
+  const uint64_t least = planner_.ch_energy_.Distance(e.from_node, NodeOf(w));
+  if (least == kInfDistance) return 0;
+  const double used = Kwh(least) / cap_;
+  const double target = ChargeTarget(e, w, used);
+  if (std::isnan(target)) return 0;
+  const double charge_s = e.at_station ? Curve(e.u).SecondsToCharge(e.soc_in, target) : 0;
+  const double placeholder = w < station_count_ ? Curve(w).SecondsToFull(target - used) : 0;
+  // Flush counts an infinite placeholder as 0; an infinite charge drops every route.
+  return (std::isfinite(charge_s) ? charge_s : 0) + (std::isfinite(placeholder) ? placeholder : 0);
 }
 
 // The label Collect and Flush would give w from the route `cost` of the edge e.u -> w (kInf when
@@ -430,8 +453,9 @@ double Planner::PlanSearch::LabelOf(const Expansion& e, uint32_t w, const Cost& 
 // - a label at w with g + h(w) above the destination's g would come off the open list only after
 //   the destination, which ends the search, and g >= g_ready + drive (charging, wait and the
 //   placeholder add). The destination's g only falls, so that cap holds too.
-uint64_t Planner::PlanSearch::TimeCapMs(const Expansion& e, uint32_t w, double limit) const {
-  const double g_ready = e.ready_s - request_.departure_s;
+// `extra_s`: a lower bound on what the charging, wait and placeholder add (LeastExtraS).
+uint64_t Planner::PlanSearch::TimeCapMs(const Expansion& e, uint32_t w, double limit, double extra_s) const {
+  const double g_ready = e.ready_s - request_.departure_s + extra_s;
   double cap_s = limit - g_ready;
   if (const double dest_g = labels_[destination()].g; w != destination() && dest_g != kInf) {
     cap_s = std::min(cap_s, dest_g - heuristic_s_[w] - g_ready);

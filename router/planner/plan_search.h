@@ -109,8 +109,9 @@ class Planner::PlanSearch {
   // EdgeRoutes for weighing the edge e.u -> w exactly, cut where its routes stop mattering.
   std::vector<ParetoRoute> ExactRoutes(const Expansion& e, uint32_t w);
   double LabelOf(const Expansion& e, uint32_t w, const Cost& cost);
+  double LeastExtraS(const Expansion& e, uint32_t w);
   // The longest drive on the edge e.u -> w whose label could still matter, given w's limit.
-  uint64_t TimeCapMs(const Expansion& e, uint32_t w, double limit) const;
+  uint64_t TimeCapMs(const Expansion& e, uint32_t w, double limit, double extra_s = 0) const;
   // The consumption extras on B(v) routes: each route's energy adjusted, those beyond the budget
   // or now dominated dropped (a Pareto set of (T, E) holds every Pareto route of (T, f E + a T)).
   void AdjustRoutes(std::vector<ParetoRoute>& routes, uint64_t budget_mwh) const;

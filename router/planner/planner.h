@@ -181,6 +181,10 @@ class Planner {
   // holds them (ParetoRouter::NodePairSearch; by default the data set's kind decides). For tests
   // that want BOA* on networks too small to keep a core.
   void set_node_pair_search(ParetoRouter::NodePairSearch search) { router_.set_node_pair_search(search); }
+  // Whether a leg's search stops where its routes can no longer improve the head's label
+  // (docs/planner.md "A leg's search stops at its best label"; default on). Off: every leg's set
+  // up to the limits alone, for tests that check the cut changes no plan.
+  void set_cut_leg_searches(bool cut) { cut_leg_searches_ = cut; }
 
  private:
   // One PlanTrip's search state and steps (router/planner/plan_search.h).
@@ -201,6 +205,7 @@ class Planner {
 
   const RoutingData& data_;
   ParetoRouter router_;
+  bool cut_leg_searches_ = true;
   std::vector<uint64_t> dist_;
   std::vector<uint32_t> touched_;
   std::vector<uint64_t> arc_time_, arc_energy_;  // least over the arc's alternatives

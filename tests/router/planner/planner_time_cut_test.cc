@@ -37,10 +37,14 @@ class Locality final : public WaitingOracle {
 };
 
 // Random trips under every strategy and both oracles, cut and uncut; returns how many of the
-// plans stop to charge. Fails unless some searches were cut, and only with the local oracle.
+// plans stop to charge. Fails unless some searches were cut by a route's label (only with the
+// local oracle).
 int CompareCutPlans(const RoutingData& data, uint32_t seed, int trips, double min_kwh, double max_kwh) {
-  Planner planner(data);
-  planner.set_node_pair_search(ParetoRouter::NodePairSearch::kBoaStar);  // the search the cut stops
+  Planner planner(data), uncut_planner(data);
+  for (Planner* p : {&planner, &uncut_planner}) {
+    p->set_node_pair_search(ParetoRouter::NodePairSearch::kBoaStar);  // the search the cut stops
+  }
+  uncut_planner.set_cut_leg_searches(false);
   std::mt19937 rng(seed);
   std::uniform_int_distribution<uint32_t> node(0, data.network.node_count() - 1);
   std::uniform_real_distribution<double> battery(min_kwh, max_kwh), start(0, 86400);
@@ -60,13 +64,18 @@ int CompareCutPlans(const RoutingData& data, uint32_t seed, int trips, double mi
            {static_cast<const WaitingOracle*>(&zero), static_cast<const WaitingOracle*>(&hash)}) {
         req.strategy = s;
         INFO("seed " << seed << " trip " << i << " " << StrategyName(s) << (inner == &zero ? " zero" : " hash"));
-        const Locality cut(*inner, true), uncut(*inner, false);
-        const absl::StatusOr<Plan> a = planner.PlanTrip(req, cut);
-        const absl::StatusOr<Plan> b = planner.PlanTrip(req, uncut);
-        testing::CheckSamePlan(a, b);
-        CHECK(b->stats.cut_evaluations == 0);
-        cut_searches += a->stats.cut_evaluations;
-        with_stops += a->stops.empty() ? 0 : 1;
+        // Cut by the routes' labels (a local oracle), cut by the least extra only (a remote one),
+        // and not cut at all.
+        const Locality local(*inner, true), remote(*inner, false);
+        const absl::StatusOr<Plan> uncut = uncut_planner.PlanTrip(req, local);
+        const absl::StatusOr<Plan> by_labels = planner.PlanTrip(req, local);
+        const absl::StatusOr<Plan> by_extra = planner.PlanTrip(req, remote);
+        testing::CheckSamePlan(by_labels, uncut);
+        testing::CheckSamePlan(by_extra, uncut);
+        CHECK(uncut->stats.cut_evaluations == 0);
+        CHECK(by_extra->stats.cut_evaluations == 0);
+        cut_searches += by_labels->stats.cut_evaluations;
+        with_stops += uncut->stops.empty() ? 0 : 1;
       }
     }
   }

@@ -2,8 +2,10 @@
 #define EVROUTE_TESTS_ROUTER_PLANNER_PLAN_COMPARE_H_
 
 // What the planner tests that compare two ways of planning share: an oracle whose waits are no
-// lower bounds, every strategy, and a bit-for-bit plan comparison.
+// lower bounds, every strategy, random trips, and a bit-for-bit plan comparison.
 
+#include <cstdint>
+#include <random>
 #include <span>
 
 #include <catch2/catch.hpp>
@@ -45,6 +47,19 @@ inline void CheckSamePlan(const absl::StatusOr<Plan>& a, const absl::StatusOr<Pl
 
 inline constexpr Strategy kStrategies[] = {Strategy::kAdaptive,   Strategy::kMinCharge, Strategy::kCharge80,
                                            Strategy::kFullCharge, Strategy::kFastest,   Strategy::kEconomic};
+
+// A trip between two random nodes of a network of `node_count` nodes, leaving at a random time of
+// day with a battery of min_kwh..max_kwh (drawn in that order, so a seed gives the same trips).
+inline PlanRequest RandomTrip(std::mt19937& rng, uint32_t node_count, double min_kwh, double max_kwh) {
+  std::uniform_int_distribution<uint32_t> node(0, node_count - 1);
+  std::uniform_real_distribution<double> battery(min_kwh, max_kwh), start(0, 86400);
+  PlanRequest req;
+  req.origin = node(rng);
+  req.destination = node(rng);
+  req.departure_s = start(rng);
+  req.vehicle = GenericVehicle(battery(rng));
+  return req;
+}
 
 }  // namespace evr::testing
 

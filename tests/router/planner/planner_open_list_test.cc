@@ -102,6 +102,7 @@ TEST_CASE("PlannerOpenList pops in the order of one heap holding every entry", "
 using testing::CheckSamePlan;
 using testing::HashOracle;
 using testing::kStrategies;
+using testing::RandomTrip;
 
 // Plans with deferred estimates and with estimates weighed at once, for random trips; returns
 // how many were compared and how many of those stop to charge. Deferring must also weigh fewer
@@ -109,18 +110,12 @@ using testing::kStrategies;
 std::pair<int, int> CompareDeferral(const RoutingData& data, uint32_t seed, int trips, double min_kwh, double max_kwh) {
   Planner planner(data);
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<uint32_t> node(0, data.network.node_count() - 1);
-  std::uniform_real_distribution<double> battery(min_kwh, max_kwh), start(0, 86400);
   const ZeroOracle zero;
   const HashOracle hash;
   int compared = 0, with_stops = 0;
   uint64_t weighed_deferred = 0, weighed_at_once = 0;
   for (int i = 0; i < trips; ++i) {
-    PlanRequest req;
-    req.origin = node(rng);
-    req.destination = node(rng);
-    req.departure_s = start(rng);
-    req.vehicle = GenericVehicle(battery(rng));
+    PlanRequest req = RandomTrip(rng, data.network.node_count(), min_kwh, max_kwh);
     for (Strategy s : kStrategies) {
       for (const WaitingOracle* oracle :
            {static_cast<const WaitingOracle*>(&zero), static_cast<const WaitingOracle*>(&hash)}) {

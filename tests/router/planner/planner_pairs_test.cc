@@ -23,18 +23,12 @@ int ComparePlans(const RoutingData& with_pairs, const RoutingData& trees_only, u
                  double max_kwh) {
   Planner pairs_planner(with_pairs), trees_planner(trees_only);
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<uint32_t> node(0, with_pairs.network.node_count() - 1);
-  std::uniform_real_distribution<double> battery(min_kwh, max_kwh), start(0, 86400);
   const ZeroOracle zero;
   const testing::HashOracle hash;
   const std::vector<uint32_t> tails = with_pairs.network.ComputeTails();
   int with_stops = 0;
   for (int i = 0; i < trips; ++i) {
-    PlanRequest req;
-    req.origin = node(rng);
-    req.destination = node(rng);
-    req.departure_s = start(rng);
-    req.vehicle = GenericVehicle(battery(rng));
+    PlanRequest req = testing::RandomTrip(rng, with_pairs.network.node_count(), min_kwh, max_kwh);
     req.with_paths = i % 2 == 0;
     for (Strategy s : testing::kStrategies) {
       for (const WaitingOracle* oracle :

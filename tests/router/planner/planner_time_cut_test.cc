@@ -46,18 +46,12 @@ int CompareCutPlans(const RoutingData& data, uint32_t seed, int trips, double mi
   }
   uncut_planner.set_cut_leg_searches(false);
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<uint32_t> node(0, data.network.node_count() - 1);
-  std::uniform_real_distribution<double> battery(min_kwh, max_kwh), start(0, 86400);
   const ZeroOracle zero;
   const testing::HashOracle hash;
   int with_stops = 0;
   uint64_t cut_searches = 0;
   for (int i = 0; i < trips; ++i) {
-    PlanRequest req;
-    req.origin = node(rng);
-    req.destination = node(rng);
-    req.departure_s = start(rng);
-    req.vehicle = GenericVehicle(battery(rng));
+    PlanRequest req = testing::RandomTrip(rng, data.network.node_count(), min_kwh, max_kwh);
     req.with_paths = i % 2 == 0;
     for (Strategy s : testing::kStrategies) {
       for (const WaitingOracle* inner :

@@ -142,21 +142,24 @@ TEST_CASE("Durability: SIGKILL during writes loses no acknowledged write", "[dur
   std::mutex acked_mu;
   {
     ServerProcess server(paths);
-    std::atomic<int> count{0};
+    std::atomic<int> count{0}, finished{0};
     std::vector<std::thread> writers;
     for (int t = 0; t < kThreads; ++t) {
       writers.emplace_back([&, t] {
         for (int i = 0; i < kPerThread; ++i) {
           const Write w = Planned(t, i);
           csdbpb::AnnounceStopsResponse resp;
-          if (!server.stub().AnnounceStops(Ctx().get(), Request(w), &resp).ok()) return;  // server gone
+          if (!server.stub().AnnounceStops(Ctx().get(), Request(w), &resp).ok()) break;  // server gone
           std::lock_guard<std::mutex> lock(acked_mu);
           acked.push_back(w);
           ++count;
         }
+        ++finished;
       });
     }
-    while (count < 300) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    // Until 300 writes are in, or every writer stopped (a server that died early: the checks
+    // below then fail, rather than this loop waiting for ever).
+    while (count < 300 && finished < kThreads) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     const int status = server.Stop(SIGKILL);  // writes are in flight here
     for (auto& w : writers) w.join();
     CHECK(WIFSIGNALED(status));

@@ -10,6 +10,7 @@
 #include "absl/status/status.h"
 #include "router/base/interrupt.h"
 #include "router/base/pareto.h"
+#include "router/base/radix_heap.h"
 #include "router/network/metric.h"
 #include "router/network/road_network.h"
 
@@ -72,10 +73,13 @@ class BoaStarSearch {
     uint32_t parent;  // label index, kNone at the source
     PathStep step;
   };
-  // Open lists, binary heaps popped in lexicographic (f time, f energy) order. Packed: both in one
-  // 64-bit key (16-byte entries, one comparison), when the budget keeps the energy below 2^32
-  // mWh; a time past 2^32 ms (49 days) makes the search start again with the wide list. (A radix
-  // heap for the packed keys, which are monotone, was tried twice, docs/synth.md: not kept.)
+  // Open lists, popped in lexicographic (f time, f energy) order. Packed: both in one 64-bit key
+  // in a radix heap (f never falls along a path with consistent bounds, so the keys are
+  // monotone), when the budget keeps the energy below 2^32 mWh; a time past 2^32 ms (49 days)
+  // makes the search start again with the wide list, a binary heap of both values. The radix
+  // heap pays off once a time cap stops searches with most of their pushes never popped (the
+  // planner's legs: a fleet day's router CPU 22.5 -> 16.0 s against a binary heap, docs/synth.md
+  // session 9), and costs ~2 % on the Germany skeleton's small BOA* queries.
   struct Popped {
     uint64_t f_time, f_energy;
     uint32_t label;
@@ -83,27 +87,16 @@ class BoaStarSearch {
   class PackedOpen {
    public:
     static bool Fits(uint64_t t, uint64_t e) { return ((t | e) >> 32) == 0; }
-    void Clear() { heap_.clear(); }
+    void Clear() { heap_.Clear(); }
     bool empty() const { return heap_.empty(); }
-    void Push(uint64_t t, uint64_t e, uint32_t label) {
-      heap_.push_back({t << 32 | e, label});
-      std::push_heap(heap_.begin(), heap_.end());
-    }
+    void Push(uint64_t t, uint64_t e, uint32_t label) { heap_.Push(t << 32 | e, label); }
     Popped Pop() {
-      std::pop_heap(heap_.begin(), heap_.end());
-      const Entry top = heap_.back();
-      heap_.pop_back();
-      return {top.key >> 32, top.key & 0xffffffff, top.label};
+      const auto [key, label] = heap_.Pop();
+      return {key >> 32, key & 0xffffffff, label};
     }
 
    private:
-    struct Entry {
-      uint64_t key;
-      uint32_t label;
-      // std::push_heap makes a max-heap, so "less" means popped later.
-      bool operator<(const Entry& o) const { return key > o.key; }
-    };
-    std::vector<Entry> heap_;
+    RadixHeap<uint32_t> heap_;
   };
   class WideOpen {
    public:

@@ -9,7 +9,7 @@ function(evr_router_tests module)
   catch_discover_tests(${target} PROPERTIES ENVIRONMENT "EVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-evr_router_tests(base connectors_test.cc csv_test.cc indexed_heap_test.cc)
+evr_router_tests(base connectors_test.cc csv_test.cc indexed_heap_test.cc radix_heap_test.cc)
 evr_router_tests(network node_snap_test.cc)
 evr_router_tests(model charging_model_test.cc vehicle_test.cc)
 evr_router_tests(import graphml_import_test.cc osm_import_test.cc profile_test.cc station_import_test.cc

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "proto/router.pb.h"
+#include "server/tsan_handoff.h"
 
 namespace evr::server {
 namespace {
@@ -41,10 +42,17 @@ class MetricsInterceptor final : public grpc::experimental::Interceptor {
     const char* slash = full_method != nullptr ? std::strrchr(full_method, '/') : nullptr;
     method_ = slash != nullptr ? slash + 1 : (full_method != nullptr ? full_method : "unknown");
     metrics_->AddGrpcInFlight(1);
+    // gRPC creates the interceptor on one of its threads and runs its hooks on others, ordered
+    // inside libgrpc (server/tsan_handoff.h).
+    TsanHandoffRelease(this);
   }
-  ~MetricsInterceptor() override { metrics_->AddGrpcInFlight(-1); }
+  ~MetricsInterceptor() override {
+    TsanHandoffAcquire(this);
+    metrics_->AddGrpcInFlight(-1);
+  }
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    TsanHandoffAcquire(this);
     using grpc::experimental::InterceptionHookPoints;
     if (search_ != nullptr && methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_MESSAGE)) {
       CountSearch(methods->GetSendMessage());

@@ -397,9 +397,11 @@ std::vector<ParetoRoute> Planner::PlanSearch::ExactRoutes(const Expansion& e, ui
   double best = limit;
   bool cut = false;
   const TimeCapUpdate tighten = [&](const Cost& c) {
-    // Collect keeps the fastest strategy's first route only.
-    best = request_.strategy == Strategy::kFastest ? -kInf : std::min(best, LabelOf(e, w, c));
-    const uint64_t cap = request_.strategy == Strategy::kFastest ? c.time_ms : TimeCapMs(e, w, best, extra_s);
+    uint64_t cap = c.time_ms;  // Collect keeps the fastest strategy's first route only
+    if (request_.strategy != Strategy::kFastest) {
+      best = std::min(best, LabelOf(e, w, c));
+      cap = TimeCapMs(e, w, best, extra_s);
+    }
     cut = cut || cap < first_cap;
     return cap;
   };
@@ -410,22 +412,45 @@ std::vector<ParetoRoute> Planner::PlanSearch::ExactRoutes(const Expansion& e, ui
 
 // A lower bound on what every route of the edge e.u -> w adds to w's label beyond its drive time
 // (the charge at e.u and the placeholder at w; the wait counted 0): both taken at the edge's
-// least energy (the energy CH's distance, a bound for every level), where both are least. That
-// holds where both grow with a route's energy: out of the origin (no charge there, and the SOC at
-// w falls with the energy) and into the destination (no placeholder, and the charge grows with
-// the need). Elsewhere 0: a strategy may raise a station's charge for a thirstier route, which
-// lowers the placeholder at the next.
+// least energy (a bound for every level), where both are least. That holds where both grow with
+// a route's energy: out of the origin (no charge there, and the SOC at w falls with the energy)
+// and into the destination (no placeholder, and the charge grows with the need). Elsewhere 0: a
+// strategy may raise a station's charge for a thirstier route, which lowers the placeholder at
+// the next.
 double Planner::PlanSearch::LeastExtraS(const Expansion& e, uint32_t w) {
   if (e.at_station && w != destination()) return 0;
-  const uint64_t least = planner_.ch_energy_.Distance(e.from_node, NodeOf(w));
+  const uint64_t least = LeastEdgeEnergyMwh(e, w);
   if (least == kInfDistance) return 0;
-  const double used = Kwh(least) / cap_;
+  const std::optional<ChargeAndPlaceholder> x = ExtrasOf(e, w, Kwh(least) / cap_);
+  if (!x.has_value()) return 0;
+  // An infinite charge drops every route.
+  return (std::isfinite(x->charge_s) ? x->charge_s : 0) + x->placeholder_s;
+}
+
+// The least energy of the edge e.u -> w out of the origin or into the destination: the plan's
+// origin row or destination column when the station matrix made them (ComputeHeuristic), else
+// the energy CH's distance (the same number).
+uint64_t Planner::PlanSearch::LeastEdgeEnergyMwh(const Expansion& e, uint32_t w) {
+  if (planner_.distances_ != nullptr) {
+    if (!e.at_station) return origin_energy_[std::min(w, station_count_)];  // the destination last
+    if (w == destination()) return energy_to_dest_[e.u];
+  }
+  return planner_.ch_energy_.Distance(e.from_node, NodeOf(w));
+}
+
+// What a route that uses `used` of the battery on the edge e.u -> w adds besides its drive and
+// wait, as Collect and Flush weigh it: the charge at e.u to the strategy's target (infinite when
+// that cannot be charged) and the placeholder at w (0 at the destination, and 0 where infinite,
+// as Flush counts it). nullopt when the route does not fit.
+std::optional<Planner::PlanSearch::ChargeAndPlaceholder> Planner::PlanSearch::ExtrasOf(const Expansion& e, uint32_t w,
+                                                                                       double used) const {
   const double target = ChargeTarget(e, w, used);
-  if (std::isnan(target)) return 0;
-  const double charge_s = e.at_station ? Curve(e.u).SecondsToCharge(e.soc_in, target) : 0;
+  if (std::isnan(target)) return std::nullopt;
+  ChargeAndPlaceholder x;
+  x.charge_s = e.at_station ? Curve(e.u).SecondsToCharge(e.soc_in, target) : 0;
   const double placeholder = w < station_count_ ? Curve(w).SecondsToFull(target - used) : 0;
-  // Flush counts an infinite placeholder as 0; an infinite charge drops every route.
-  return (std::isfinite(charge_s) ? charge_s : 0) + (std::isfinite(placeholder) ? placeholder : 0);
+  x.placeholder_s = std::isfinite(placeholder) ? placeholder : 0;
+  return x;
 }
 
 // The label Collect and Flush would give w from the route `cost` of the edge e.u -> w (kInf when
@@ -433,18 +458,14 @@ double Planner::PlanSearch::LeastExtraS(const Expansion& e, uint32_t w) {
 double Planner::PlanSearch::LabelOf(const Expansion& e, uint32_t w, const Cost& cost) {
   const double g_ready = e.ready_s - request_.departure_s;
   const double drive_s = Seconds(cost.time_ms);
-  const double used = Kwh(cost.energy_mwh) / cap_;
-  const double target = ChargeTarget(e, w, used);
-  if (std::isnan(target)) return kInf;
-  const double charge_s = e.at_station ? Curve(e.u).SecondsToCharge(e.soc_in, target) : 0;
-  if (!std::isfinite(charge_s)) return kInf;
-  if (w >= station_count_) return g_ready + charge_s + drive_s;
-  const WaitQuery query{w, e.ready_s + charge_s + drive_s};
+  const std::optional<ChargeAndPlaceholder> x = ExtrasOf(e, w, Kwh(cost.energy_mwh) / cap_);
+  if (!x.has_value() || !std::isfinite(x->charge_s)) return kInf;
+  if (w >= station_count_) return g_ready + x->charge_s + drive_s;
+  const WaitQuery query{w, e.ready_s + x->charge_s + drive_s};
   double wait = 0;
   oracle_.ExpectedWait(std::span<const WaitQuery>(&query, 1), std::span<double>(&wait, 1));
   ++stats_.oracle_queries;
-  const double placeholder = Curve(w).SecondsToFull(target - used);
-  return g_ready + charge_s + drive_s + std::max(0.0, wait) + (std::isfinite(placeholder) ? placeholder : 0);
+  return g_ready + x->charge_s + drive_s + std::max(0.0, wait) + x->placeholder_s;
 }
 
 // Two reasons to stop an edge's search at a drive time, each a millisecond over against rounding:

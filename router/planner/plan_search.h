@@ -110,6 +110,11 @@ class Planner::PlanSearch {
   std::vector<ParetoRoute> ExactRoutes(const Expansion& e, uint32_t w);
   double LabelOf(const Expansion& e, uint32_t w, const Cost& cost);
   double LeastExtraS(const Expansion& e, uint32_t w);
+  uint64_t LeastEdgeEnergyMwh(const Expansion& e, uint32_t w);
+  struct ChargeAndPlaceholder {
+    double charge_s = 0, placeholder_s = 0;
+  };
+  std::optional<ChargeAndPlaceholder> ExtrasOf(const Expansion& e, uint32_t w, double used) const;
   // The longest drive on the edge e.u -> w whose label could still matter, given w's limit.
   uint64_t TimeCapMs(const Expansion& e, uint32_t w, double limit, double extra_s = 0) const;
   // The consumption extras on B(v) routes: each route's energy adjusted, those beyond the budget

@@ -15,6 +15,7 @@
 #include "router/storage/dataset.h"
 #include "router/storage/network_io.h"
 #include "router/storage/routing_sections.h"
+#include "tests/test_data.h"
 
 namespace evr::testing {
 
@@ -27,7 +28,7 @@ struct PreparedRouting {
 inline std::unique_ptr<PreparedRouting> PrepareRouting(const RoadNetwork& network, const std::vector<float>& caps,
                                                        const std::string& name, uint64_t tree_budget_mwh = 100'000'000,
                                                        uint64_t pair_budget_mwh = 0) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("evr_routing_fixture_" + name + ".evr")).string();
+  const std::string path = testing::TempPath("evr_routing_fixture_" + name + ".evr");
   {
     DataSetWriter writer;
     AddNetworkSections(network, &writer);

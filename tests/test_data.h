@@ -1,10 +1,14 @@
 #ifndef EVROUTE_TESTS_TEST_DATA_H_
 #define EVROUTE_TESTS_TEST_DATA_H_
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+
+#include <unistd.h>
 
 namespace evr::testing {
 
@@ -19,6 +23,17 @@ inline std::optional<std::string> DataFile(const std::string& relative) {
   std::filesystem::path p = DataDir() / relative;
   if (!std::filesystem::exists(p)) return std::nullopt;
   return p.string();
+}
+
+// A path in the temp directory for a file a test writes. ctest runs the cases of one binary as
+// parallel processes, so a fixed name would be written, renamed and removed by two of them at once
+// (CI saw "cannot rename" and a missing file); the process id keeps each run's files apart. It goes
+// before the first dot, as importers tell formats by the ending ("a.osm.pbf" -> "a-123.osm.pbf").
+inline std::string TempPath(std::string_view name) {
+  const size_t dot = std::min(name.find('.'), name.size());
+  std::string file =
+      std::string(name.substr(0, dot)) + "-" + std::to_string(::getpid()) + std::string(name.substr(dot));
+  return (std::filesystem::temp_directory_path() / file).string();
 }
 
 }  // namespace evr::testing

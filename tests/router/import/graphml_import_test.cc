@@ -98,7 +98,7 @@ TEST_CASE("GraphML: OSMnx style with lists, geometry and metres", "[graphml]") {
 }
 
 TEST_CASE("GraphML: file import equals text import; missing file is NotFound", "[graphml]") {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "evr_graphml_import_test.graphml";
+  const std::filesystem::path path = testing::TempPath("evr_graphml_import_test.graphml");
   std::ofstream(path) << kOsmnx;
   RoadInput in;
   const absl::Status s = ImportGraphMlFile(path.string(), Builtin("paper"), &in);

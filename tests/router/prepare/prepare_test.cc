@@ -9,6 +9,7 @@
 #include "catch2/catch.hpp"
 #include "router/storage/dataset.h"
 #include "router/storage/routing_sections.h"
+#include "tests/test_data.h"
 
 namespace evr {
 namespace {
@@ -28,7 +29,7 @@ constexpr char kTriangle[] = R"(<graphml>
 </graphml>)";
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  const std::string path = testing::TempPath(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -37,7 +38,7 @@ TEST_CASE("PrepareDataSet writes a data set the router can load, and logs what i
   PrepareOptions o;
   o.roads = {WriteFile("evr_prepare_test.graphml", kTriangle)};
   o.stations = {WriteFile("evr_prepare_test.csv", "id,name,lat,lon,points,kw\nnear,Near,49.001,8.0,4,150\n")};
-  o.out = (std::filesystem::temp_directory_path() / "evr_prepare_test.evr").string();
+  o.out = testing::TempPath("evr_prepare_test.evr");
   o.version = "test";
   std::vector<std::string> info, warnings;
   const PrepareLog log = [&](bool warning, const std::string& m) { (warning ? warnings : info).push_back(m); };
@@ -60,7 +61,7 @@ TEST_CASE("PrepareDataSet writes a data set the router can load, and logs what i
 TEST_CASE("PrepareDataSet names the file it cannot read and writes nothing", "[prepare]") {
   PrepareOptions o;
   o.roads = {"/nonexistent/roads.graphml"};
-  o.out = (std::filesystem::temp_directory_path() / "evr_prepare_missing.evr").string();
+  o.out = testing::TempPath("evr_prepare_missing.evr");
   std::filesystem::remove(o.out);
   const absl::Status s = PrepareDataSet(o);
   CHECK(s.code() == absl::StatusCode::kNotFound);

@@ -14,6 +14,7 @@
 #include "router/storage/network_io.h"
 #include "router/storage/routing_sections.h"
 #include "tests/map_fixtures.h"
+#include "tests/test_data.h"
 
 namespace evr {
 namespace {
@@ -77,9 +78,7 @@ TEST_CASE("Routing data: the paper's shortest-path tree example (Fig. 1)", "[tre
   (void)forward;
 }
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("evr_routing_test_" + name)).string();
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("evr_routing_test_" + name); }
 
 std::vector<Cost> CostsOf(const std::vector<ParetoRoute>& routes) {
   std::vector<Cost> c;

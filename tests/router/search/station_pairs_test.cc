@@ -11,6 +11,7 @@
 #include "router/storage/routing_sections.h"
 #include "tests/map_fixtures.h"
 #include "tests/routing_fixture.h"
+#include "tests/test_data.h"
 
 namespace evr {
 namespace {
@@ -100,7 +101,7 @@ TEST_CASE("Station pairs: a data set with a bad target is refused, naming the pa
   d.pair_target = {9};  // not a station
   d.first_byte = {0, 0};
   d.budget_mwh = {1};
-  const std::string path = (std::filesystem::temp_directory_path() / "evr_pairs_bad.evr").string();
+  const std::string path = testing::TempPath("evr_pairs_bad.evr");
   DataSetWriter writer;
   AddNetworkSections(network, &writer);
   writer.Add("network.speed_levels", std::vector<float>{0});

@@ -8,13 +8,12 @@
 
 #include "router/build/network_build.h"
 #include "router/storage/network_io.h"
+#include "tests/test_data.h"
 
 namespace evr {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("evr_dataset_test_" + name)).string();
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("evr_dataset_test_" + name); }
 
 RoadNetwork SmallNetwork() {
   //   a <-> b <-> c, with a station next to b; autobahn profile for alternatives

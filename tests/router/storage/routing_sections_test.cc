@@ -17,6 +17,7 @@
 #include "router/precompute/station_trees_build.h"
 #include "router/storage/network_io.h"
 #include "tests/map_fixtures.h"
+#include "tests/test_data.h"
 
 namespace evr {
 namespace {
@@ -45,7 +46,7 @@ Parts MakeParts() {
 
 // Writes the parts as a data set and loads it back: the load's status.
 absl::Status WriteAndLoad(const Parts& p) {
-  const std::string path = (std::filesystem::temp_directory_path() / "evr_routing_sections_test.evr").string();
+  const std::string path = testing::TempPath("evr_routing_sections_test.evr");
   DataSetWriter writer;
   AddNetworkSections(p.network, &writer);
   writer.Add("network.speed_levels", std::vector<float>{0});

@@ -4,10 +4,10 @@
 #include <thread>
 
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
 #include "csdb/database.h"
 #include "csdb/sqlite_store.h"
+#include "tests/test_data.h"
 
 namespace evr::csdb {
 namespace {
@@ -20,13 +20,14 @@ std::vector<Station> Stations(size_t count, uint32_t points) {
   return out;
 }
 
-std::string TempStore(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("evr_csdb_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
-  return path;
-}
+// A fresh directory for one test's store (its -wal and -shm files beside it), removed at the end.
+struct TempStore {
+  explicit TempStore(const std::string& name) : dir("evr_csdb_" + name) {
+    std::filesystem::create_directories(dir.path());
+  }
+  testing::ScopedTempPath dir;
+  const std::string path = (std::filesystem::path(dir.path()) / "csdb.db").string();
+};
 
 DatabaseOptions FixedClock() {
   DatabaseOptions o;
@@ -53,7 +54,8 @@ bool Same(const std::vector<Estimate>& a, const std::vector<Estimate>& b) {
 }
 
 TEST_CASE("SqliteStore: on_commit hears every transaction and the batches it made durable", "[store]") {
-  const std::string path = TempStore("on_commit.db");
+  const TempStore store_files("on_commit");
+  const std::string& path = store_files.path;
   std::mutex mu;
   size_t commits = 0, batches = 0;
   double seconds = 0;
@@ -82,7 +84,8 @@ TEST_CASE("SqliteStore: on_commit hears every transaction and the batches it mad
 }
 
 TEST_CASE("SqliteStore: a restart restores scenarios, stops, live status, statistics and estimates", "[store]") {
-  const std::string path = TempStore("restore.db");
+  const TempStore store_files("restore");
+  const std::string& path = store_files.path;
   std::vector<Estimate> before_default, before_sim, before_sim_stats;
   std::string stats_csv;
   {
@@ -142,7 +145,8 @@ TEST_CASE("SqliteStore: a restart restores scenarios, stops, live status, statis
 }
 
 TEST_CASE("SqliteStore: concurrent writers share transactions (group commit)", "[store]") {
-  const std::string path = TempStore("group.db");
+  const TempStore store_files("group");
+  const std::string& path = store_files.path;
   auto store = SqliteStore::Open(path);
   REQUIRE(store.ok());
   Database db(Stations(50, 2), store->get(), FixedClock());

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 #include <unistd.h>
 
@@ -35,6 +36,24 @@ inline std::string TempPath(std::string_view name) {
       std::string(name.substr(0, dot)) + "-" + std::to_string(::getpid()) + std::string(name.substr(dot));
   return (std::filesystem::temp_directory_path() / file).string();
 }
+
+// A TempPath that is removed, file or directory with all in it, when it goes out of scope: with a
+// process id in every name, files left behind would pile up run after run.
+class ScopedTempPath {
+ public:
+  explicit ScopedTempPath(std::string_view name) : path_(TempPath(name)) {}
+  ~ScopedTempPath() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScopedTempPath(const ScopedTempPath&) = delete;
+  ScopedTempPath& operator=(const ScopedTempPath&) = delete;
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 }  // namespace evr::testing
 

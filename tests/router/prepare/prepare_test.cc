@@ -28,17 +28,18 @@ constexpr char kTriangle[] = R"(<graphml>
   </graph>
 </graphml>)";
 
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempPath(name);
-  std::ofstream(path) << text;
-  return path;
+const std::string& WriteFile(const testing::ScopedTempPath& file, const std::string& text) {
+  std::ofstream(file.path()) << text;
+  return file.path();
 }
 
 TEST_CASE("PrepareDataSet writes a data set the router can load, and logs what it did", "[prepare]") {
+  const testing::ScopedTempPath roads("evr_prepare_test.graphml"), stations("evr_prepare_test.csv"),
+      out("evr_prepare_test.evr");
   PrepareOptions o;
-  o.roads = {WriteFile("evr_prepare_test.graphml", kTriangle)};
-  o.stations = {WriteFile("evr_prepare_test.csv", "id,name,lat,lon,points,kw\nnear,Near,49.001,8.0,4,150\n")};
-  o.out = testing::TempPath("evr_prepare_test.evr");
+  o.roads = {WriteFile(roads, kTriangle)};
+  o.stations = {WriteFile(stations, "id,name,lat,lon,points,kw\nnear,Near,49.001,8.0,4,150\n")};
+  o.out = out.path();
   o.version = "test";
   std::vector<std::string> info, warnings;
   const PrepareLog log = [&](bool warning, const std::string& m) { (warning ? warnings : info).push_back(m); };
@@ -59,16 +60,16 @@ TEST_CASE("PrepareDataSet writes a data set the router can load, and logs what i
 }
 
 TEST_CASE("PrepareDataSet names the file it cannot read and writes nothing", "[prepare]") {
+  const testing::ScopedTempPath out("evr_prepare_missing.evr"), text("evr_prepare_test.txt");
   PrepareOptions o;
   o.roads = {"/nonexistent/roads.graphml"};
-  o.out = testing::TempPath("evr_prepare_missing.evr");
-  std::filesystem::remove(o.out);
+  o.out = out.path();
   const absl::Status s = PrepareDataSet(o);
   CHECK(s.code() == absl::StatusCode::kNotFound);
   CHECK(std::string(s.message()).find("/nonexistent/roads.graphml") != std::string::npos);
   CHECK(!std::filesystem::exists(o.out));
 
-  o.roads = {WriteFile("evr_prepare_test.txt", "not roads")};
+  o.roads = {WriteFile(text, "not roads")};
   const absl::Status format = PrepareDataSet(o);
   CHECK(format.code() == absl::StatusCode::kInvalidArgument);
   CHECK(std::string(format.message()).find("unknown road file format") != std::string::npos);

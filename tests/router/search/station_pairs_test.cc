@@ -101,7 +101,8 @@ TEST_CASE("Station pairs: a data set with a bad target is refused, naming the pa
   d.pair_target = {9};  // not a station
   d.first_byte = {0, 0};
   d.budget_mwh = {1};
-  const std::string path = testing::TempPath("evr_pairs_bad.evr");
+  const testing::ScopedTempPath file("evr_pairs_bad.evr");
+  const std::string& path = file.path();
   DataSetWriter writer;
   AddNetworkSections(network, &writer);
   writer.Add("network.speed_levels", std::vector<float>{0});

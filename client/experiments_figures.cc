@@ -47,6 +47,21 @@ UtilizationCurve Curve(const std::vector<RunResult>& results, double p) {
   for (const auto& [station, total] : sum) c.stations.emplace_back(station, total / c.runs);
   std::stable_sort(c.stations.begin(), c.stations.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
+
+  std::map<std::string, StationDay> days;
+  for (const RunResult* r : runs) {
+    for (const auto& [station, day] : r->station_days) {
+      if (day.sessions <= 0) continue;
+      StationDay& d = days[station];
+      d.sessions += day.sessions / c.runs;
+      d.waiting_s += day.waiting_s / c.runs;
+      d.points = day.points;
+      d.max_kw = day.max_kw;
+    }
+  }
+  for (const auto& [station, day] : days) c.waiting.push_back({station, day});
+  std::stable_sort(c.waiting.begin(), c.waiting.end(),
+                   [](const StationWaiting& a, const StationWaiting& b) { return a.day.waiting_s > b.day.waiting_s; });
   return c;
 }
 

@@ -23,11 +23,17 @@ struct LevelPoint {  // figures 1 and 2: adaptive, no statistics
   std::array<Stat, 4> waiting;  // per level; n = 0 when no run had vehicles of that level
   Stat waiting_all, driving, charging, total, unreachable;
 };
+struct StationWaiting {
+  std::string station;
+  StationDay day;  // per day: the runs' days averaged
+};
 struct UtilizationCurve {  // figure 3
   double penetration = 0;
   int runs = 0;
   // Mean peak-hour utilization per station over the runs, sorted descending, with the station.
   std::vector<std::pair<std::string, double>> stations;
+  // Where the waiting is: every station that charged a car, by waiting per day, most first.
+  std::vector<StationWaiting> waiting;
 };
 struct StatisticsPoint {  // figure 4: level 3, adaptive
   double penetration = 0;

@@ -174,6 +174,41 @@ void RunCosts(std::ostringstream& md, const std::vector<RunResult>& results) {
   md << '\n';
 }
 
+// The share of all waiting at the first n stations of a curve's waiting list.
+std::string WaitingShare(const UtilizationCurve& c, size_t n, double total_s) {
+  double top = 0;
+  for (size_t i = 0; i < c.waiting.size() && i < n; ++i) top += c.waiting[i].day.waiting_s;
+  return total_s > 0 ? absl::StrFormat("%.0f %%", 100 * top / total_s) : std::string(kNone);
+}
+
+// Figure 3's companion: queues gather at few stations, so the report names them with their power.
+void WaitingByStation(std::ostringstream& md, const ReportData& d) {
+  md << "Where the waiting is (the same runs, per simulated day, averaged over seeds): the stations that "
+        "charged a car, the share of all waiting at the busiest 1, 5 and 50 of them, and the three where "
+        "cars waited longest in sum (power × charge points: cars charged, their mean wait).\n\n"
+     << "| penetration | seeds | stations charging | cars charged | waiting at the busiest 1 / 5 / 50 | "
+        "busiest by waiting |\n|---|---|---|---|---|---|\n";
+  for (const UtilizationCurve& c : d.utilization) {
+    double cars = 0, total_s = 0;
+    for (const StationWaiting& w : c.waiting) {
+      cars += w.day.sessions;
+      total_s += w.day.waiting_s;
+    }
+    std::vector<std::string> top;
+    for (size_t i = 0; i < c.waiting.size() && i < 3 && c.waiting[i].day.waiting_s > 0; ++i) {
+      const StationDay& day = c.waiting[i].day;
+      const std::string kw = day.max_kw > 0 ? absl::StrFormat("%.0f kW", day.max_kw) : "? kW";
+      top.push_back(absl::StrFormat("%s (%s × %.0f: %.0f cars, %.0f min)", c.waiting[i].station, kw, day.points,
+                                    day.sessions, day.waiting_s / day.sessions / 60));
+    }
+    md << "| " << PercentLabel(c.penetration) << " | " << c.runs << " | " << c.waiting.size() << " | "
+       << absl::StrFormat("%.0f", cars) << " | " << WaitingShare(c, 1, total_s) << " / " << WaitingShare(c, 5, total_s)
+       << " / " << WaitingShare(c, 50, total_s) << " | "
+       << (top.empty() ? std::string(kNone) : absl::StrJoin(top, ", ")) << " |\n";
+  }
+  md << '\n';
+}
+
 void FigureHeading(std::ostringstream& md, int number, const Figure& f, const std::string& caption) {
   md << "## Figure " << number << ": " << f.title << "\n\n";
   if (f.rendered) {
@@ -251,6 +286,7 @@ std::string RenderReportMarkdown(const std::vector<RunResult>& results, const Re
          << low << " | " << absl::StrJoin(top, ", ") << " |\n";
     }
     md << '\n';
+    WaitingByStation(md, d);
   }
 
   FigureHeading(md, 4, figures[3],

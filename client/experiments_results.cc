@@ -102,6 +102,15 @@ void ReadHourly(const fs::path& dir, RunResult& r) {
     const std::string& station = row.at("station");
     sum.emplace(station, 0.0);  // every station appears, peak use or not
     if (hour >= kPeakFirstHour && hour < kPeakEndHour) sum[station] += utilization;
+    StationDay& day = r.station_days[station];
+    double sessions = 0, mean_wait_s = 0;
+    if (Number(row, "sessions", sessions) && Number(row, "mean_wait_s", mean_wait_s) && sessions > 0 &&
+        mean_wait_s >= 0) {
+      day.sessions += sessions;
+      day.waiting_s += sessions * mean_wait_s;
+    }
+    Number(row, "charge_points", day.points);
+    Number(row, "max_kw", day.max_kw);
   }
   // A station without a row for some peak hour was idle then: divide by the hour count.
   for (const auto& [station, total] : sum) r.peak_utilization[station] = total / (kPeakEndHour - kPeakFirstHour);

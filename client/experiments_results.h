@@ -23,6 +23,14 @@ struct LevelResult {
   double mean_total_s = 0;
 };
 
+// One station's simulated day, summed over its hours.
+struct StationDay {
+  double sessions = 0;   // cars charged
+  double waiting_s = 0;  // their waits, summed
+  double points = 0;
+  double max_kw = 0;  // 0: not in the file (evr-fleet wrote it from session 11 on)
+};
+
 struct RpcRow {
   std::string method;
   double calls = 0;
@@ -59,6 +67,8 @@ struct RunResult {
   std::array<LevelResult, 4> levels;  // by_level "0".."3"; vehicles 0 when absent
   // stations_hourly.csv: the mean utilization over the peak hours per station.
   std::map<std::string, double> peak_utilization;
+  // stations_hourly.csv: each station's day (stations that charged no car included).
+  std::map<std::string, StationDay> station_days;
   // rpc_latency.csv
   std::vector<RpcRow> rpc;
   std::vector<std::string> warnings;  // files that were missing or malformed, besides summary.json

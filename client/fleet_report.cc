@@ -133,12 +133,13 @@ absl::Status WriteOutputs(const std::string& dir, const RunInfo& info, const Sim
   }
   if (absl::Status s = WriteFile(d / "vehicles.csv", vehicles); !s.ok()) return s;
 
-  std::string hourly = "station,hour,utilization,charge_points,sessions,mean_wait_s\n";
+  std::string hourly = "station,hour,utilization,charge_points,sessions,mean_wait_s,max_kw\n";
   for (size_t s = 0; s < result.stations.size() && s < stations.size(); ++s) {
     for (size_t h = 0; h < 24; ++h) {
       const StationHour& x = result.stations[s][h];
-      hourly += fmt::format("stations/{},{},{:.6f},{},{},{:.3f}\n", s, h, Utilization(x, stations[s].points),
-                            stations[s].points, x.sessions, x.sessions > 0 ? x.wait_sum_s / x.sessions : 0.0);
+      hourly += fmt::format("stations/{},{},{:.6f},{},{},{:.3f},{:g}\n", s, h, Utilization(x, stations[s].points),
+                            stations[s].points, x.sessions, x.sessions > 0 ? x.wait_sum_s / x.sessions : 0.0,
+                            stations[s].max_kw);
     }
   }
   if (absl::Status s = WriteFile(d / "stations_hourly.csv", hourly); !s.ok()) return s;

@@ -2,6 +2,7 @@
 // evr-fleet shell script), aggregation over seeds and the report with its five figures, all on
 // synthetic run directories whose right numbers are known by hand.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -62,6 +63,9 @@ struct FakeRun {
   double driving = 18000, charging = 3600, waiting_all = 7200;
   // station -> utilization at hours 14..18 (index 0 = hour 14)
   std::map<std::string, std::vector<double>> hourly = {{"stations/0", {0, 0.5, 0.5, 0.5, 0}}};
+  // station -> {cars, their mean wait in s, max kW}, all in hour 12; stations not here charge none.
+  std::map<std::string, std::array<double, 3>> day;
+  bool max_kw_column = true;  // false: a stations_hourly.csv from before the column
   double p50 = 1, p99 = 5;
   double wall_ms = 2, cpu_ms = 1;
 };
@@ -84,11 +88,16 @@ void WriteFakeRun(const fs::path& dir, const FakeRun& r) {
   j << "}}\n";
   Spit(dir / "summary.json", j.str());
   std::ostringstream h;
-  h << "station,hour,utilization,charge_points,sessions,mean_wait_s\n";
+  h << "station,hour,utilization,charge_points,sessions,mean_wait_s" << (r.max_kw_column ? ",max_kw\n" : "\n");
   for (const auto& [station, u] : r.hourly) {
+    const auto d = r.day.find(station);
     for (int hour = 0; hour < 24; ++hour) {
       const double v = hour >= 14 && hour <= 18 ? u[static_cast<size_t>(hour - 14)] : 0.0;
-      h << station << ',' << hour << ',' << v << ",2,1,0\n";
+      const bool charges = hour == 12 && d != r.day.end();
+      h << station << ',' << hour << ',' << v << ",2," << (charges ? d->second[0] : 0) << ','
+        << (charges ? d->second[1] : 0);
+      if (r.max_kw_column) h << ',' << (d != r.day.end() ? d->second[2] : 50);
+      h << '\n';
     }
   }
   Spit(dir / "stations_hourly.csv", h.str());
@@ -382,7 +391,9 @@ TEST_CASE("aggregation: means over seeds per level, peak-hour utilization, stati
   b.waiting[0] = 7200;
   b.vehicles[3] = 0;  // no level-3 vehicle in this seed: it must not count as 0 s waiting
   b.waiting[3] = 0;
+  a.day = {{"stations/0", {10, 600, 150}}, {"stations/1", {2, 60, 50}}};
   b.hourly = {{"stations/0", {0, 0.0, 0.0, 0.0, 0}}};  // stations/1 absent: idle
+  b.day = {{"stations/0", {4, 300, 150}}};
   FakeRun s = a;
   s.statistics = true;
   s.waiting[3] = 300;
@@ -415,6 +426,17 @@ TEST_CASE("aggregation: means over seeds per level, peak-hour utilization, stati
   CHECK(curve[0].first == "stations/0");
   CHECK(curve[0].second == Approx((0.6 + 0.0) / 2));
   CHECK(curve[1].second == Approx((0.1 + 0.0) / 2));
+  // The waiting per station and day, over both seeds: stations/0 (10 cars x 600 s + 4 x 300 s) / 2.
+  const auto& waiting = d.utilization[0].waiting;
+  REQUIRE(waiting.size() == 2);
+  CHECK(waiting[0].station == "stations/0");
+  CHECK(waiting[0].day.sessions == Approx(7));
+  CHECK(waiting[0].day.waiting_s == Approx(3600));
+  CHECK(waiting[0].day.max_kw == 150);
+  CHECK(waiting[0].day.points == 2);
+  CHECK(waiting[1].station == "stations/1");
+  CHECK(waiting[1].day.sessions == Approx(1));  // one seed's 2 cars over 2 seeds
+  CHECK(waiting[1].day.waiting_s == Approx(60));
 
   REQUIRE(d.statistics.size() == 1);
   CHECK(d.statistics[0].with.mean == Approx(300));
@@ -441,6 +463,7 @@ void WriteGrid(const fs::path& out) {
         for (int l = 0; l < 4; ++l) r.waiting[l] = (1 - p) * 20000 + 1000 * (4 - l) + seed * 10 - (stats ? 500 : 0);
         r.waiting_all = (1 - p) * 20000 + 1000 + seed * 10;
         r.hourly = {{"stations/0", {0, p, p, p, 0}}, {"stations/1", {0, 1 - p, 1 - p, 1 - p, 0}}};
+        r.day = {{"stations/0", {10, 600 * (1 - p), 150}}, {"stations/1", {20, 60, 50}}};
         WriteFakeRun(out / "runs" / Name(r), r);
       }
     }
@@ -509,6 +532,12 @@ TEST_CASE("report: all five figures and the tables, next to the paper's numbers"
   CHECK(md.find("| 97 % | 95 % |") != std::string::npos);
   CHECK(md.find("adaptive, min-charge, charge-80, full-charge, fastest, economic |") != std::string::npos);
   CHECK(md.find("| PlanChargingRoute | 24 | 2400 | 24 |") != std::string::npos);
+  // Where the waiting is at 0 %: stations/0 waits 10 x 600 s of the 6,000 + 1,200 s.
+  CHECK(md.find("| 0 % | 2 | 2 | 30 | 83 % / 100 % / 100 % | stations/0 (150 kW × 2: 10 cars, 10 min), "
+                "stations/1 (50 kW × 2: 20 cars, 1 min) |") != std::string::npos);
+  // At 100 % stations/0 charges without a wait, so stations/1 is the only one named.
+  CHECK(md.find("| 100 % | 2 | 2 | 30 | 100 % / 100 % / 100 % | stations/1 (50 kW × 2: 20 cars, 1 min) |") !=
+        std::string::npos);
   CHECK(md.find("failed or unfinished (listed") == std::string::npos);
 }
 
@@ -518,6 +547,8 @@ TEST_CASE("report: one evr-fleet directory, and no gnuplot", "[experiments]") {
   r.penetration = 0.5;
   r.vehicles[0] = 5;
   r.vehicles[1] = r.vehicles[2] = r.vehicles[3] = 2;
+  r.day = {{"stations/0", {3, 120, 0}}};
+  r.max_kw_column = false;  // a run written before the column: power unknown, the rest read
   WriteFakeRun(tmp.path, r);
   auto results = evr::LoadResults(tmp.path.string());
   REQUIRE(results.ok());
@@ -537,6 +568,8 @@ TEST_CASE("report: one evr-fleet directory, and no gnuplot", "[experiments]") {
   CHECK(md.find("*Figure not drawn: gnuplot") != std::string::npos);
   CHECK(md.find("*Figure not drawn: no runs for this figure.*") != std::string::npos);
   CHECK(md.find("| 50 % |") != std::string::npos);
+  CHECK(md.find("| 50 % | 1 | 1 | 3 | 100 % / 100 % / 100 % | stations/0 (? kW × 2: 3 cars, 2 min) |") !=
+        std::string::npos);
 
   TempDir empty;
   CHECK_FALSE(evr::LoadResults(empty.path.string()).ok());

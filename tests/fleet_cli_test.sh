@@ -45,6 +45,9 @@ check "latency rows" 0 "router.PlanChargingRoute,[0-9]+,0," -- cat "$work/day1/r
 check "histogram adds up" 0 "^ok$" -- awk -F, 'FNR == 1 { next } FILENAME ~ /histogram/ { h[$1] += $3; next } { c[$1] = $2 }
   END { for (m in c) if (h[m] != c[m]) { print "bad", m; exit } print "ok" }' "$work/day1/rpc_latency_histogram.csv" "$work/day1/rpc_latency.csv"
 check "statistics rows" 0 "^0,0,0," -- cat "$work/day1/statistics.csv"
+# Every station's hours carry its power (the report's "where the waiting is" names it).
+check "stations_hourly header" 0 "^station,hour,utilization,charge_points,sessions,mean_wait_s,max_kw$" -- head -1 "$work/day1/stations_hourly.csv"
+check "stations_hourly power" 0 "^0$" -- awk -F, 'NR > 1 && !($7 > 0) { bad++ } END { print bad + 0 }' "$work/day1/stations_hourly.csv"
 
 # The same seed again: the same vehicles (the scenario is reset at the start).
 check "day again" 0 "" -- "$fleet" "${args[@]}" --out "$work/day1b"

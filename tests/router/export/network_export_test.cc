@@ -11,7 +11,6 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
 #include "router/build/network_build.h"
 #include "router/import/graphml_import.h"
@@ -549,19 +548,15 @@ std::string CheckGeoJson(const RoadNetworkView& n, const std::string& text) {
 
 class TempDir {
  public:
-  explicit TempDir(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() / ("evr_export_test_" + name + "_" + std::to_string(getpid()))) {
+  explicit TempDir(const std::string& name) : dir_("evr_export_test_" + name), path_(dir_.path()) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
   }
   std::string operator/(const std::string& file) const { return (path_ / file).string(); }
   std::filesystem::path path() const { return path_; }
 
  private:
+  testing::ScopedTempPath dir_;  // removed with all in it at the end
   std::filesystem::path path_;
 };
 

@@ -9,7 +9,6 @@
 #include <string_view>
 
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -327,21 +326,16 @@ TEST_CASE("Stations: counts and powers beyond the limits are rejected with a mes
   CHECK(site_reported);
 }
 
-// A file in the temp directory, removed when the test ends. The process id keeps parallel test
-// runs apart.
+// A file in the temp directory with these contents, removed when the test ends.
 class TempFile {
  public:
-  TempFile(std::string_view name, std::string_view contents)
-      : path_((std::filesystem::temp_directory_path() /
-               ("evr_station_import_test_" + std::to_string(getpid()) + "_" + std::string(name)))
-                  .string()) {
-    std::ofstream(path_, std::ios::binary) << contents;
+  TempFile(std::string_view name, std::string_view contents) : file_("evr_station_import_test_" + std::string(name)) {
+    std::ofstream(file_.path(), std::ios::binary) << contents;
   }
-  ~TempFile() { std::filesystem::remove(path_); }
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return file_.path(); }
 
  private:
-  std::string path_;
+  testing::ScopedTempPath file_;
 };
 
 TEST_CASE("Stations: ImportStationsFile picks the format from the header") {

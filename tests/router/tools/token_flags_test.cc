@@ -6,7 +6,8 @@
 #include <string>
 
 #include <catch2/catch.hpp>
-#include <unistd.h>
+
+#include "tests/test_data.h"
 
 namespace evr {
 namespace {
@@ -14,15 +15,13 @@ namespace {
 // A token file in the temp directory, removed when the test ends.
 class TokenFile {
  public:
-  explicit TokenFile(const std::string& contents)
-      : path_((std::filesystem::temp_directory_path() / ("evr_token_test_" + std::to_string(getpid()))).string()) {
-    std::ofstream(path_, std::ios::binary) << contents;
+  explicit TokenFile(const std::string& contents) : file_("evr_token_test") {
+    std::ofstream(file_.path(), std::ios::binary) << contents;
   }
-  ~TokenFile() { std::filesystem::remove(path_); }
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return file_.path(); }
 
  private:
-  std::string path_;
+  testing::ScopedTempPath file_;
 };
 
 // Sets $EVR_TOKEN for one scope.
